@@ -1,0 +1,304 @@
+"""
+Equations of motion of the wheelset, 2DOF (seed section 3) and 3DOF (seed section 2).
+
+Compiled kernels on plain arrays (state: ``layout.State``, parameters: ``layout.P``,
+outputs: ``layout.Out``). One evaluation writes the state derivative and, in the same
+pass, the normal loads, creep forces and coefficients, so the node publishes exactly what
+the integrator used. No allocation inside: callers pass the output arrays.
+
+3DOF (docs/MODEL.md section 4): y, psi, x and theta are integrated; z and phi follow the
+constraints seed Eqs. 21-22; the accelerations and the normal loads N_L, N_R are solved
+together from seed Eqs. 11-16 (Newton-Euler in the yawed, rolled axle frame) as one 6x6
+linear system; under DCC the creep coefficients depend on N, which is settled by a short
+fixed-point iteration.
+"""
+
+import math
+
+import numpy as np
+from numba import njit
+
+from .contact import creep_coefficients, hertz_semi_axes
+from .forces import damper_force, flange_force
+from .layout import Out, P, State
+
+
+@njit(cache=True)
+def wheel_coefficients(p, normal_load, yaw, out, side):
+    """Creep coefficients of one wheel into ``out``: Table 2 (SCC) or seed Eqs. 32-47 (DCC).
+
+    :param side: 0 left, 1 right (selects the Out slots)
+    """
+    base = Out.F11_L if side == 0 else Out.F11_R
+    axes = Out.A_AX_L if side == 0 else Out.A_AX_R
+    if p[P.DCC] > 0.5:
+        a_ax, b_ax = hertz_semi_axes(normal_load, yaw, p[P.HERTZ_K12], p[P.HERTZ_K3],
+                                     p[P.HERTZ_D1], p[P.HERTZ_D2], p[P.HERTZ_EXACT] > 0.5)
+        f11, f12, f22, f33 = creep_coefficients(a_ax, b_ax, p[P.SHEAR])
+        out[axes] = a_ax
+        out[axes + 1] = b_ax
+    else:
+        f11, f12, f22, f33 = p[P.F11], p[P.F12], p[P.F22], p[P.F33]
+        out[axes] = 0.0
+        out[axes + 1] = 0.0
+    out[base] = f11
+    out[base + 1] = f12
+    out[base + 2] = f22
+    out[base + 3] = f33
+
+
+@njit(cache=True)
+def deriv2(s, p, ds, out):
+    """Simplified 2DOF model (y, psi), seed section 3 with the switches of MODEL.md section 5.
+
+    Linear trigonometry, constant x_dot = theta_dot = 0, equal static normal loads.
+    """
+    speed = p[P.SPEED]
+    y = s[State.Y]
+    yaw = s[State.YAW]
+    vy = s[State.VY]
+    vyaw = s[State.VYAW]
+    m, r0, lam, a, b = p[P.M], p[P.R0], p[P.LAM], p[P.A], p[P.B]
+    kphi = p[P.KPHI]
+    weight = m * p[P.G_ACC] + p[P.W_EXT]
+    normal = 0.5 * weight / math.cos(p[P.DELTA0])  # seed Eq. 13 with z_ddot = 0, no roll
+    wheel_coefficients(p, normal, yaw, out, 0)
+    wheel_coefficients(p, normal, yaw, out, 1)
+    f11, f12, f22, f33 = out[Out.F11_L], out[Out.F12_L], out[Out.F22_L], out[Out.F33_L]
+    spin = p[P.SW_SPIN]
+    # lateral creepage, seed Eq. 27 linearised; roll rate from seed Eq. 22 when switched on
+    roll_gain = 1.0 + p[P.SW_ROLL] * (r0 + a * lam) * kphi
+    xi_y = roll_gain * vy / speed - yaw
+    xi_x = a * vyaw / speed + lam * y / r0  # minus seed Eq. 26 on the left, Eq. 29 on the right
+    xi_sp = vyaw / speed  # seed Eqs. 28, 31; the conicity parts cancel between the wheels
+    fy = -f11 * xi_y - spin * f12 * xi_sp  # seed Eq. 24, per wheel
+    mz = spin * (f12 * xi_y - f22 * xi_sp)  # seed Eq. 25, per wheel
+    fx = f33 * xi_x  # seed Eq. 23 on the left wheel; the right one is opposite
+    flange = flange_force(y, p[P.DELTA], p[P.KR])
+    susp_y = -2.0 * (p[P.KY] * y + p[P.CY] * vy)  # seed Eq. 17
+    grav_y = -p[P.SW_GRAV] * weight * kphi * y  # lateral components of N_L, N_R (seed Eq. 5-6)
+    ay = (2.0 * fy + susp_y + grav_y - flange) / m  # seed Eq. 12
+    damper = damper_force(b * vyaw, p[P.C1], p[P.C2], p[P.C3], p[P.C4])  # V_psi = b psi_dot
+    gyro = -p[P.SW_GYRO] * p[P.IY] * (speed / r0) * kphi * vy
+    myaw = (-2.0 * a * fx + 2.0 * mz + gyro
+            - 2.0 * p[P.KPSI] * b * b * yaw  # seed Eq. 18
+            - 2.0 * b * damper)
+    ds[State.X] = 0.0
+    ds[State.Y] = vy
+    ds[State.YAW] = vyaw
+    ds[State.SPIN] = 0.0
+    ds[State.VX] = 0.0
+    ds[State.VY] = ay
+    ds[State.VYAW] = myaw / p[P.IZ]  # seed Eq. 16 with phi = 0
+    out[Out.N_L] = normal
+    out[Out.N_R] = normal
+    out[Out.FX_L] = fx
+    out[Out.FY_L] = fy
+    out[Out.MZ_L] = mz
+    out[Out.FX_R] = -fx
+    out[Out.FY_R] = fy
+    out[Out.MZ_R] = mz
+    out[Out.FLANGE] = flange
+    out[Out.Z] = 0.0
+    out[Out.VZ] = 0.0
+    out[Out.ROLL] = kphi * y
+    out[Out.VROLL] = kphi * vy
+
+
+@njit(cache=True)
+def solve_small(mat, rhs, n):
+    """Solve mat[:n, :n] x = rhs[:n] in place (Gauss, partial pivoting); x in rhs."""
+    for col in range(n):
+        piv = col
+        best = abs(mat[col, col])
+        for row in range(col + 1, n):
+            if abs(mat[row, col]) > best:
+                best = abs(mat[row, col])
+                piv = row
+        if piv != col:
+            for k in range(n):
+                mat[col, k], mat[piv, k] = mat[piv, k], mat[col, k]
+            rhs[col], rhs[piv] = rhs[piv], rhs[col]
+        inv = 1.0 / mat[col, col]
+        for row in range(col + 1, n):
+            factor = mat[row, col] * inv
+            if factor != 0.0:
+                for k in range(col, n):
+                    mat[row, k] -= factor * mat[col, k]
+                rhs[row] -= factor * rhs[col]
+    for row in range(n - 1, -1, -1):
+        acc = rhs[row]
+        for k in range(row + 1, n):
+            acc -= mat[row, k] * rhs[k]
+        rhs[row] = acc / mat[row, row]
+
+
+@njit(cache=True)
+def _cross(ax, ay, az, bx, by, bz):
+    return ay * bz - az * by, az * bx - ax * bz, ax * by - ay * bx
+
+
+@njit(cache=True)
+def deriv3(s, p, ds, out):
+    """Full 3DOF model, seed section 2 with every trigonometric term (MODEL.md section 4)."""
+    speed = p[P.SPEED]
+    x = s[State.X]
+    y = s[State.Y]
+    yaw = s[State.YAW]
+    vx = s[State.VX]
+    vy = s[State.VY]
+    vyaw = s[State.VYAW]
+    vspin = s[State.VSPIN]
+    m, r0, lam, a, b = p[P.M], p[P.R0], p[P.LAM], p[P.A], p[P.B]
+    ix, iy, iz = p[P.IX], p[P.IY], p[P.IZ]
+    kphi, cz, d0 = p[P.KPHI], p[P.CZ], p[P.DELTA0]
+    omega = speed / r0
+    spin_rate = omega + vspin
+    # constraints, seed Eqs. 21-22, and their derivatives
+    roll = kphi * y
+    vroll = kphi * vy
+    sy, cy = math.sin(yaw), math.cos(yaw)
+    sph, cph = math.sin(roll), math.cos(roll)
+    sec = 1.0 / cy
+    tan = sy * sec
+    z = -lam * a * (sec - 1.0) + cz * y * y  # seed Eq. 21
+    z_yaw = -lam * a * sec * tan  # dz/dpsi
+    vz = z_yaw * vyaw + 2.0 * cz * y * vy
+    z_acc0 = -lam * a * (sec * tan * tan + sec * sec * sec) * vyaw * vyaw + 2.0 * cz * vy * vy
+    # contact geometry of a conical tread with the contact on the rail (MODEL.md 4.2)
+    r_l = r0 + lam * y
+    r_r = r0 - lam * y
+    arm_l = a - y  # a - d_L
+    arm_r = a + y  # a + d_R
+    sd0, cd0 = math.sin(d0), math.cos(d0)
+    sdl, cdl = math.sin(d0 + roll), math.cos(d0 + roll)
+    sdr, cdr = math.sin(d0 - roll), math.cos(d0 - roll)
+    ux = (speed + vx) / speed
+    inv_v = 1.0 / speed
+    # creepages, seed Eqs. 26-31
+    xi_xl = (ux * speed * cy + vy * sy - r_l * vyaw * sph - arm_l * vyaw * cph
+             - spin_rate * r_l) * inv_v
+    xi_yl = (-(speed + vx) * cdl * sy + vy * cdl * cy + vz * sdl + r_l * vroll * cd0
+             + arm_l * vroll * sd0) * inv_v
+    xi_sl = (-spin_rate * sd0 + vyaw * cdl) * inv_v
+    xi_xr = (ux * speed * cy + vy * sy - r_r * vyaw * sph + arm_r * vyaw * cph
+             - spin_rate * r_r) * inv_v
+    xi_yr = (-(speed + vx) * cdr * sy + vy * cdr * cy - vz * sdr + r_r * vroll * cd0
+             + arm_r * vroll * sd0) * inv_v
+    xi_sr = (spin_rate * sd0 + vyaw * cdr) * inv_v
+    # frame vectors in the ground frame: i1 (yawed x), jw (axle), kw; contact t and n
+    i1x, i1y = cy, sy
+    jwx, jwy, jwz = -sy * cph, cy * cph, sph
+    kwx, kwy, kwz = sy * sph, -cy * sph, cph
+    tlx, tly, tlz = -sy * cdl, cy * cdl, sdl
+    nlx, nly, nlz = sy * sdl, -cy * sdl, cdl  # seed Eq. 5 per unit N_L
+    trx, try_, trz = -sy * cdr, cy * cdr, -sdr
+    nrx, nry, nrz = -sy * sdr, cy * sdr, cdr  # seed Eq. 6 per unit N_R
+    # contact points relative to the centre, seed Eqs. 3-4 in the ground frame
+    rlx = arm_l * jwx - r_l * kwx
+    rly = arm_l * jwy - r_l * kwy
+    rlz = arm_l * jwz - r_l * kwz
+    rrx = -arm_r * jwx - r_r * kwx
+    rry = -arm_r * jwy - r_r * kwy
+    rrz = -arm_r * jwz - r_r * kwz
+    # moment arms of the normal loads about i1 (they have no axle or yaw component)
+    c_l = arm_l * cd0 - r_l * sd0
+    c_r = arm_r * cd0 - r_r * sd0
+    flange = flange_force(y, p[P.DELTA], p[P.KR])
+    damper = damper_force(b * vyaw, p[P.C1], p[P.C2], p[P.C3], p[P.C4])
+    m_vertical = -2.0 * p[P.KPSI] * b * b * yaw - 2.0 * b * damper  # seed Eqs. 18, 20
+    gravity = m * p[P.G_ACC] + p[P.W_EXT]
+    n_l = 0.5 * gravity / cd0  # first guess: static split
+    n_r = n_l
+    iterations = int(p[P.DCC_ITER]) if p[P.DCC] > 0.5 else 1
+    mat = np.empty((6, 6))
+    rhs = np.empty(6)
+    for _ in range(iterations):
+        wheel_coefficients(p, n_l, yaw, out, 0)
+        wheel_coefficients(p, n_r, yaw, out, 1)
+        fx_l = -out[Out.F33_L] * xi_xl  # seed Eq. 23
+        fy_l = -out[Out.F11_L] * xi_yl - out[Out.F12_L] * xi_sl  # seed Eq. 24
+        mz_l = out[Out.F12_L] * xi_yl - out[Out.F22_L] * xi_sl  # seed Eq. 25
+        fx_r = -out[Out.F33_R] * xi_xr
+        fy_r = -out[Out.F11_R] * xi_yr - out[Out.F12_R] * xi_sr
+        mz_r = out[Out.F12_R] * xi_yr - out[Out.F22_R] * xi_sr
+        # creep forces in the ground frame
+        flx = fx_l * i1x + fy_l * tlx
+        fly = fx_l * i1y + fy_l * tly
+        flz = fy_l * tlz
+        frx = fx_r * i1x + fy_r * trx
+        fry = fx_r * i1y + fy_r * try_
+        frz = fy_r * trz
+        # moments about the centre of everything but the normal loads
+        mlx, mly, mlz = _cross(rlx, rly, rlz, flx, fly, flz)
+        mrx, mry, mrz = _cross(rrx, rry, rrz, frx, fry, frz)
+        mx = mlx + mrx + mz_l * nlx + mz_r * nrx
+        my = mly + mry + mz_l * nly + mz_r * nry
+        mzz = mlz + mrz + mz_l * nlz + mz_r * nrz + m_vertical
+        m_i1 = mx * i1x + my * i1y
+        m_jw = mx * jwx + my * jwy + mzz * jwz
+        m_kw = mx * kwx + my * kwy + mzz * kwz
+        mat[:, :] = 0.0
+        # unknowns: 0 y_dd, 1 psi_dd, 2 x_dd, 3 theta_dd, 4 N_L, 5 N_R
+        # seed Eq. 11 (+ longitudinal springs, MODEL.md E9)
+        mat[0, 2] = m
+        mat[0, 4] = -nlx
+        mat[0, 5] = -nrx
+        rhs[0] = flx + frx - p[P.SW_LONG] * 2.0 * p[P.KPSI] * x
+        # seed Eq. 12 with the suspension of seed Eq. 17 and the flange of seed Eq. 19
+        mat[1, 0] = m
+        mat[1, 4] = -nly
+        mat[1, 5] = -nry
+        rhs[1] = fly + fry - 2.0 * (p[P.KY] * y + p[P.CY] * vy) - flange
+        # seed Eq. 13 with z_dd from seed Eq. 21
+        mat[2, 0] = m * 2.0 * cz * y
+        mat[2, 1] = m * z_yaw
+        mat[2, 4] = -nlz
+        mat[2, 5] = -nrz
+        rhs[2] = flz + frz - gravity - m * z_acc0
+        # seed Eq. 14: roll about i1, phi_dd = kphi y_dd (seed Eq. 22)
+        mat[3, 0] = ix * kphi
+        mat[3, 4] = -c_l
+        mat[3, 5] = c_r
+        rhs[3] = m_i1 - (iz - iy) * vyaw * vyaw * sph * cph + iy * vyaw * cph * spin_rate
+        # seed Eq. 15: spin about the axle
+        mat[4, 1] = iy * sph
+        mat[4, 3] = iy
+        rhs[4] = m_jw - iy * vyaw * vroll * cph - (ix - iz) * vroll * vyaw * cph
+        # seed Eq. 16: about kw (yaw), with the gyroscopic terms the seed calls w(...)
+        mat[5, 1] = iz * cph
+        rhs[5] = (m_kw + iz * vyaw * vroll * sph - iy * vroll * (spin_rate + vyaw * sph)
+                  + ix * vyaw * vroll * sph)
+        solve_small(mat, rhs, 6)
+        n_l = rhs[4]
+        n_r = rhs[5]
+    ds[State.X] = vx
+    ds[State.Y] = vy
+    ds[State.YAW] = vyaw
+    ds[State.SPIN] = vspin
+    ds[State.VX] = rhs[2]
+    ds[State.VY] = rhs[0]
+    ds[State.VYAW] = rhs[1]
+    ds[State.VSPIN] = rhs[3]
+    out[Out.N_L] = n_l
+    out[Out.N_R] = n_r
+    out[Out.FX_L] = fx_l
+    out[Out.FY_L] = fy_l
+    out[Out.MZ_L] = mz_l
+    out[Out.FX_R] = fx_r
+    out[Out.FY_R] = fy_r
+    out[Out.MZ_R] = mz_r
+    out[Out.FLANGE] = flange
+    out[Out.Z] = z
+    out[Out.VZ] = vz
+    out[Out.ROLL] = roll
+    out[Out.VROLL] = vroll
+
+
+@njit(cache=True)
+def deriv(s, p, ds, out):
+    """State derivative of the model selected by ``p[P.MODEL3]``."""
+    if p[P.MODEL3] > 0.5:
+        deriv3(s, p, ds, out)
+    else:
+        deriv2(s, p, ds, out)

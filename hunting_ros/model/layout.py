@@ -1,0 +1,105 @@
+"""Named indices of the state vector, the packed parameter vector and the outputs.
+
+The compiled kernels take plain float64 arrays; these enums are the only place where
+positions are defined, so messages, plots and tests use the same names.
+"""
+
+from enum import IntEnum
+
+
+class State(IntEnum):
+    """State vector of both models (the 2dof model holds x, theta and their rates at 0)."""
+
+    X = 0  # longitudinal displacement from the nominal rolling position [m]
+    Y = 1  # lateral displacement, REP 103 left positive [m]
+    YAW = 2  # yaw angle psi [rad]
+    SPIN = 3  # spin perturbation theta on top of Omega t [rad]
+    VX = 4  # x_dot [m/s]
+    VY = 5  # y_dot [m/s]
+    VYAW = 6  # psi_dot [rad/s]
+    VSPIN = 7  # theta_dot [rad/s]
+
+
+N_STATE = len(State)
+
+
+class P(IntEnum):
+    """Packed parameter vector read by the kernels (built by ``kernels.pack``)."""
+
+    SPEED = 0  # V [m/s]; runtime input
+    W_EXT = 1  # external axle load [N]; runtime input
+    M = 2
+    IX = 3
+    IY = 4
+    IZ = 5
+    R0 = 6
+    LAM = 7
+    A = 8
+    B = 9
+    CY = 10
+    KY = 11
+    KPSI = 12
+    KR = 13
+    DELTA = 14
+    C1 = 15
+    C2 = 16
+    C3 = 17
+    C4 = 18
+    F11 = 19
+    F12 = 20
+    F22 = 21
+    F33 = 22
+    G_ACC = 23
+    HERTZ_K12 = 24  # K1 + K2, seed Eqs. 40-41 [1/Pa]
+    HERTZ_K3 = 25  # A + B, seed Eq. 42 [1/m]
+    HERTZ_D1 = 26  # 1/R_w - 1/R'_w, wheel curvature difference [1/m]
+    HERTZ_D2 = 27  # 1/R_r - 1/R'_r, rail curvature difference [1/m]
+    SHEAR = 28  # combined shear modulus G, seed Eq. 36 [Pa]
+    DELTA0 = 29  # contact angle of the conical tread, atan(lam) [rad]
+    KPHI = 30  # roll per lateral displacement lam/(a - lam r0), seed Eq. 22 [1/m]
+    CZ = 31  # lam a/(a - lam r0)^2 of seed Eq. 21 [1/m]
+    DCC = 32  # 1: dynamic creep coefficients, 0: static (seed Table 2)
+    HERTZ_EXACT = 33  # 1: m, n from elliptic integrals, 0: seed Eqs. 46-47
+    DCC_ITER = 34  # fixed-point passes for the 3dof normal loads
+    SW_GRAV = 35  # 2dof switches (docs/MODEL.md section 5)
+    SW_ROLL = 36
+    SW_GYRO = 37
+    SW_SPIN = 38
+    SW_LONG = 39  # 3dof longitudinal suspension
+    MODEL3 = 40  # 1: 3dof, 0: 2dof
+
+
+N_PARAM = len(P)
+
+
+class Out(IntEnum):
+    """Quantities evaluated with the state derivative (forces, loads, coefficients)."""
+
+    N_L = 0  # normal load, left wheel [N]
+    N_R = 1
+    FX_L = 2  # longitudinal creep force in the contact plane, left [N]
+    FY_L = 3  # lateral creep force in the contact plane, left [N]
+    MZ_L = 4  # spin moment about the contact normal, left [N m]
+    FX_R = 5
+    FY_R = 6
+    MZ_R = 7
+    F11_L = 8  # creep coefficients in use, left wheel (seed Eqs. 32-35)
+    F12_L = 9
+    F22_L = 10
+    F33_L = 11
+    F11_R = 12
+    F12_R = 13
+    F22_R = 14
+    F33_R = 15
+    FLANGE = 16  # flange force F_T, seed Eq. 19 [N]
+    Z = 17  # vertical displacement from seed Eq. 21 [m]
+    VZ = 18
+    ROLL = 19  # roll angle phi from seed Eq. 22 [rad]
+    VROLL = 20
+    A_AX_L = 21  # Hertz semi-axis along the rolling direction, left [m]
+    B_AX_L = 22  # Hertz semi-axis across the rail, left [m]
+    A_AX_R = 23
+    B_AX_R = 24
+
+
+N_OUT = len(Out)

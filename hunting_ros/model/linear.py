@@ -1,0 +1,108 @@
+"""
+Linearisation about the centred equilibrium and its eigenvalues as a function of speed.
+
+The spin angle theta is ignorable (no force depends on it), so the linear system has the
+other seven states; the 2dof model keeps y, psi and their rates. The Jacobian is taken by
+central differences of the same compiled right-hand side the integrator uses.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.optimize import root
+
+from .equations import deriv
+from .layout import N_OUT, N_STATE, P, State
+from .params import Config
+from .system import pack
+
+REDUCED_3DOF = (State.X, State.Y, State.YAW, State.VX, State.VY, State.VYAW, State.VSPIN)
+REDUCED_2DOF = (State.Y, State.YAW, State.VY, State.VYAW)
+_STEP = 1e-7  # central-difference step on every reduced state (m, rad, m/s, rad/s)
+
+
+def reduced_states(config: Config) -> tuple[State, ...]:
+    """States kept by the linear model of ``config``'s model."""
+    return REDUCED_3DOF if config.options.model == "3dof" else REDUCED_2DOF
+
+
+def _rhs(p: np.ndarray, state: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    ds = np.zeros(N_STATE)
+    out = np.zeros(N_OUT)
+    deriv(state, p, ds, out)
+    return ds, out
+
+
+def equilibrium(config: Config, p: np.ndarray | None = None) -> np.ndarray:
+    """Centred steady rolling state (y = psi = 0); 3dof: x and theta_dot settle to the
+    small offsets that balance the conicity spin moments (docs/MODEL.md 4.5)."""
+    p = pack(config) if p is None else p
+    state = np.zeros(N_STATE)
+    if config.options.model == "2dof":
+        return state
+    idx = list(REDUCED_3DOF)
+
+    def residual(q: np.ndarray) -> np.ndarray:
+        s = np.zeros(N_STATE)
+        s[idx] = q
+        ds, _ = _rhs(p, s)
+        # dX/dt .. dVSPIN/dt except dSPIN/dt (= theta_dot, free at equilibrium)
+        return ds[[State.X, State.Y, State.YAW, State.VX, State.VY, State.VYAW, State.VSPIN]]
+
+    sol = root(residual, np.zeros(len(idx)), method="hybr", options={"xtol": 1e-14})
+    state[idx] = sol.x
+    return state
+
+
+def jacobian(config: Config, speed: float, axle_load: float | None = None
+             ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Jacobian of the reduced system at the centred equilibrium.
+
+    :returns: (A, equilibrium state, outputs at equilibrium)
+    """
+    p = pack(config)
+    p[P.SPEED] = speed
+    if axle_load is not None:
+        p[P.W_EXT] = axle_load
+    eq = equilibrium(config, p)
+    idx = list(reduced_states(config))
+    n = len(idx)
+    jac = np.empty((n, n))
+    for j, col in enumerate(idx):
+        plus = eq.copy()
+        minus = eq.copy()
+        plus[col] += _STEP
+        minus[col] -= _STEP
+        jac[:, j] = (_rhs(p, plus)[0][idx] - _rhs(p, minus)[0][idx]) / (2.0 * _STEP)
+    return jac, eq, _rhs(p, eq)[1]
+
+
+@dataclass(frozen=True)
+class HuntingMode:
+    """The least stable oscillatory eigenvalue at one speed."""
+
+    speed: float  # [m/s]
+    eigenvalue: complex  # [1/s]
+    all_eigenvalues: np.ndarray
+
+    @property
+    def damping_rate(self) -> float:
+        """Real part [1/s]; positive means the centred motion is unstable."""
+        return float(self.eigenvalue.real)
+
+    @property
+    def frequency(self) -> float:
+        """Oscillation frequency [Hz]."""
+        return float(abs(self.eigenvalue.imag) / (2.0 * np.pi))
+
+
+def hunting_mode(config: Config, speed: float, axle_load: float | None = None) -> HuntingMode:
+    """Eigenvalues of the linearised model and its hunting (least stable oscillatory) mode."""
+    jac, _, _ = jacobian(config, speed, axle_load)
+    eig = np.linalg.eigvals(jac)
+    oscillatory = eig[np.abs(eig.imag) > 1e-6]
+    if oscillatory.size == 0:
+        raise ValueError(f"no oscillatory mode at {speed} m/s")
+    return HuntingMode(speed, complex(oscillatory[np.argmax(oscillatory.real)]), eig)

@@ -1,0 +1,96 @@
+"""
+Bridge from the validated dataclasses to the compiled kernels: the packed parameter vector.
+
+Validation that needs the contact model (ellipse shape inside the Table 1 fit range,
+Poisson's ratio of the fits) happens here, at construction, never in the kernels.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .contact import KALKER_FIT_NU, KALKER_FIT_RANGE, hertz_semi_axes
+from .layout import N_PARAM, P
+from .params import Config, ParameterError, check_axle_load, check_speed
+
+
+def hertz_constants(config: Config) -> tuple[float, float, float, float]:
+    """K1 + K2 (seed Eqs. 40-41), A + B (seed Eq. 42), and the curvature differences."""
+    mat = config.material
+    k1 = (1.0 - mat.nu_w ** 2) / (math.pi * mat.E_w)  # seed Eq. 40
+    k2 = (1.0 - mat.nu_r ** 2) / (math.pi * mat.E_r)  # seed Eq. 41
+    wheel_rolling = 1.0 / config.wheelset.r0  # wheel rolling radius R_w = r0
+    wheel_transverse = mat.wheel_transverse_curvature
+    rail_rolling = mat.rail_rolling_curvature
+    rail_crown = 1.0 / mat.rail_crown_radius
+    k3 = 0.5 * (wheel_rolling + wheel_transverse + rail_rolling + rail_crown)  # seed Eq. 42
+    return k1 + k2, k3, wheel_rolling - wheel_transverse, rail_rolling - rail_crown
+
+
+def _check_contact(config: Config, k12: float, k3: float, d1: float, d2: float) -> None:
+    if config.options.contact != "dcc":
+        return
+    nu = config.material.nu
+    if abs(nu - KALKER_FIT_NU) > 0.02:
+        raise ParameterError(
+            f"combined Poisson's ratio {nu:.3f} is outside the seed Table 1 fits "
+            f"(made for nu = {KALKER_FIT_NU}); use `contact: scc` or steel-like materials")
+    rolling = 1.0 / config.wheelset.r0 + config.material.rail_rolling_curvature
+    lateral = config.material.wheel_transverse_curvature + 1.0 / config.material.rail_crown_radius
+    if rolling > lateral:
+        raise ParameterError(
+            "contact ellipse would be longer across the rail than along it "
+            f"(curvature along {rolling:.3g} 1/m > across {lateral:.3g} 1/m): b/a > 1 is "
+            "outside the seed Table 1 fits; raise `rail_crown_radius` only up to r0")
+    a_ax, b_ax = hertz_semi_axes(1.0, 0.0, k12, k3, d1, d2, config.options.hertz_method == "exact")
+    ratio = b_ax / a_ax
+    lo, hi = KALKER_FIT_RANGE
+    if not lo <= ratio <= hi * 1.000001:
+        raise ParameterError(
+            f"contact ellipse b/a = {ratio:.3f} is outside the seed Table 1 fit range "
+            f"[{lo}, {hi}]; the fits are not extrapolated")
+
+
+def pack(config: Config) -> np.ndarray:
+    """Packed float64 parameter vector (``layout.P``) for the kernels."""
+    ws, opt, op = config.wheelset, config.options, config.operating
+    k12, k3, d1, d2 = hertz_constants(config)
+    _check_contact(config, k12, k3, d1, d2)
+    p = np.zeros(N_PARAM)
+    p[P.SPEED] = op.speed
+    p[P.W_EXT] = op.axle_load
+    for name, idx in (("m", P.M), ("Ix", P.IX), ("Iy", P.IY), ("Iz", P.IZ), ("r0", P.R0),
+                      ("lam", P.LAM), ("a", P.A), ("b", P.B), ("Cy", P.CY), ("Ky", P.KY),
+                      ("Kpsi", P.KPSI), ("Kr", P.KR), ("delta", P.DELTA), ("C1", P.C1),
+                      ("C2", P.C2), ("C3", P.C3), ("C4", P.C4), ("f11", P.F11),
+                      ("f12", P.F12), ("f22", P.F22), ("f33", P.F33), ("g", P.G_ACC)):
+        p[idx] = getattr(ws, name)
+    p[P.HERTZ_K12] = k12
+    p[P.HERTZ_K3] = k3
+    p[P.HERTZ_D1] = d1
+    p[P.HERTZ_D2] = d2
+    p[P.SHEAR] = config.material.G
+    p[P.DELTA0] = math.atan(ws.lam)  # conical tread: contact angle = cone angle
+    p[P.KPHI] = ws.lam / (ws.a - ws.lam * ws.r0)  # seed Eq. 22
+    p[P.CZ] = ws.lam * ws.a / (ws.a - ws.lam * ws.r0) ** 2  # seed Eq. 21
+    p[P.DCC] = 1.0 if opt.contact == "dcc" else 0.0
+    p[P.HERTZ_EXACT] = 1.0 if opt.hertz_method == "exact" else 0.0
+    p[P.DCC_ITER] = opt.dcc_iterations
+    p[P.SW_GRAV] = float(opt.gravitational_stiffness)
+    p[P.SW_ROLL] = float(opt.roll_coupling)
+    p[P.SW_GYRO] = float(opt.gyroscopic)
+    p[P.SW_SPIN] = float(opt.spin)
+    p[P.SW_LONG] = float(opt.longitudinal_suspension)
+    p[P.MODEL3] = 1.0 if opt.model == "3dof" else 0.0
+    return p
+
+
+def set_operating(p: np.ndarray, speed: float | None = None,
+                  axle_load: float | None = None) -> None:
+    """Change speed and/or axle load in a packed vector, validated (commands at run time)."""
+    if speed is not None:
+        p[P.SPEED] = check_speed(speed)
+    if axle_load is not None:
+        p[P.W_EXT] = check_axle_load(axle_load)
