@@ -79,3 +79,30 @@ def linear_critical_speed(config: Config, axle_load: float | None = None,
         previous_speed, previous_rate = float(speed), current
     return CriticalSpeed(opt.model, opt.contact, load, None, None, coeffs, False,
                          f"stable up to {SCAN_SPEEDS[-1]:g} m/s")
+
+
+PAPER_LOADS = (0.0, 18_000.0, 120_000.0)  # axle loads of seed Figs. 6-12 [N]
+
+
+def critical_speed_table(config: Config, models=("2dof", "3dof"), contacts=("scc", "dcc"),
+                         loads=PAPER_LOADS) -> list[CriticalSpeed]:
+    """Linear critical speed for every model x contact x load (the README table)."""
+    rows = []
+    for model in models:
+        for contact in contacts:
+            case = config.replace(model=model, contact=contact)
+            rows.extend(linear_critical_speed(case, load) for load in loads)
+    return rows
+
+
+def markdown_table(rows: list[CriticalSpeed]) -> str:
+    """Markdown table of :func:`critical_speed_table` rows."""
+    lines = ["| model | contact | axle load [kN] | linear critical speed [m/s] | "
+             "hunting frequency [Hz] | f11 at centre [MN] |",
+             "|---|---|---:|---:|---:|---:|"]
+    for r in rows:
+        speed = "-" if r.speed is None else f"{r.speed:.2f}"
+        freq = "-" if r.frequency is None else f"{r.frequency:.3f}"
+        lines.append(f"| {r.model} | {r.contact} | {r.axle_load / 1000:.0f} | {speed} | "
+                     f"{freq} | {r.creep_coefficients[0] / 1e6:.3f} |")
+    return "\n".join(lines)
