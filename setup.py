@@ -14,6 +14,9 @@ setup(
         ("share/ament_index/resource_index/packages", ["resource/" + package_name]),
         ("share/" + package_name, ["package.xml"]),
         ("share/" + package_name + "/config", glob("config/*.yaml")),
+        # ros2 run looks in lib/<package>; colcon puts the console scripts there through
+        # setup.cfg, a pip install needs this wrapper (it finds the venv's python)
+        ("lib/" + package_name, ["resource/sim_node"]),
     ],
     install_requires=["setuptools"],
     zip_safe=True,
@@ -24,6 +27,7 @@ setup(
     entry_points={
         "console_scripts": [
             "hunting = hunting_ros.cli:main",
+            "sim_node = hunting_ros.ros.sim_node:main",
         ],
     },
 )

@@ -9,10 +9,10 @@
     hertz_method: fit        # fit (seed Eqs. 46-47) or exact (complete elliptic integrals)
     dcc_iterations: 3        # fixed-point passes normal load <-> creep coefficients (3dof dcc)
     # 2dof reduction switches (docs/MODEL.md section 5)
-    gravitational_stiffness: true
-    roll_coupling: true
-    gyroscopic: true
-    spin: true
+    gravitational_stiffness: true   # 2dof: lateral stiffness W lam/(a - lam r0) [-]
+    roll_coupling: true      # 2dof: roll rate of seed Eq. 22 in the lateral creepage [-]
+    gyroscopic: true         # 2dof: spin x roll-rate yaw moment I_y Omega phi_dot [-]
+    spin: true               # 2dof: f12 and f22 spin terms of seed Eqs. 24-25 [-]
     longitudinal_suspension: true   # 3dof: primary springs restrain x (docs/MODEL.md E9)
     # --- operating point ---
     speed: 20.0              # forward speed V [m/s]
@@ -51,3 +51,9 @@
     # --- integration ---
     time_step: 0.0005        # fixed outer step of the RK4 stepper [s]; substeps added when stiff
     initial_lateral_displacement: 0.001   # y at t = 0, starts hunting above V_cr [m]
+    # --- sim_node settings (the model ignores these) ---
+    publish_rate: 100.0      # output rate in sim time [Hz], at most 1/time_step
+    real_time_factor: 1.0    # sim seconds per wall second; 0 = as fast as possible [-]
+    publish_clock: false     # publish sim time on /clock [-]
+    derailment_limit: 0.03   # |y| beyond which the state leaves the model's validity [m]
+    diagnostics_rate: 1.0    # /diagnostics rate, plus one message on every change [Hz]

@@ -103,6 +103,8 @@ def deriv2(s, p, ds, out):
     out[Out.VZ] = 0.0
     out[Out.ROLL] = kphi * y
     out[Out.VROLL] = kphi * vy
+    out[Out.AZ] = 0.0
+    out[Out.AROLL] = kphi * ay
 
 
 @njit(cache=True)
@@ -293,6 +295,8 @@ def deriv3(s, p, ds, out):
     out[Out.VZ] = vz
     out[Out.ROLL] = roll
     out[Out.VROLL] = vroll
+    out[Out.AZ] = z_yaw * rhs[1] + 2.0 * cz * y * rhs[0] + z_acc0
+    out[Out.AROLL] = kphi * rhs[0]
 
 
 @njit(cache=True)

@@ -100,6 +100,8 @@ class Out(IntEnum):
     B_AX_L = 22  # Hertz semi-axis across the rail, left [m]
     A_AX_R = 23
     B_AX_R = 24
+    AZ = 25  # z_ddot from seed Eq. 21 [m/s^2]
+    AROLL = 26  # phi_ddot from seed Eq. 22 [rad/s^2]
 
 
 N_OUT = len(Out)

@@ -15,7 +15,35 @@ from typing import Any, Mapping
 
 import yaml
 
-DEFAULT_CONFIG = Path(__file__).resolve().parents[2] / "config" / "wheelset.yaml"
+import re
+import sys
+
+_SOURCE_CONFIG = Path(__file__).resolve().parents[2] / "config" / "wheelset.yaml"
+
+
+def default_config_path() -> Path:
+    """The shipped ``wheelset.yaml``: the source tree's, else the installed share copy."""
+    candidates = [_SOURCE_CONFIG,
+                  Path(sys.prefix) / "share" / "hunting_ros" / "config" / "wheelset.yaml"]
+    try:  # a colcon install: the share directory of the ament index
+        from ament_index_python.packages import get_package_share_directory
+        candidates.append(Path(get_package_share_directory("hunting_ros"))
+                          / "config" / "wheelset.yaml")
+    except Exception:  # noqa: BLE001 - not installed through ament, or no index
+        pass
+    for path in candidates:
+        if path.is_file():
+            return path
+    raise ParameterError("the shipped config/wheelset.yaml was not found; pass a config file")
+
+
+_COMMENTED_KEY = re.compile(r"^\s+(\w+):\s*[^#\n]*#\s*(.+?)\s*$")
+
+
+def parameter_descriptions(path: str | Path | None = None) -> dict[str, str]:
+    """Parameter name -> the comment beside it in the config file (meaning and unit)."""
+    text = Path(path or default_config_path()).read_text()
+    return {m.group(1): m.group(2) for m in map(_COMMENTED_KEY.match, text.splitlines()) if m}
 
 MODELS = ("2dof", "3dof")
 CONTACTS = ("scc", "dcc")
@@ -302,6 +330,6 @@ def load_config(path: str | Path | None = None, **overrides: Any) -> Config:
 
     :raises ParameterError: a name that is neither a model parameter nor a node setting
     """
-    values = read_parameter_file(path or DEFAULT_CONFIG)
+    values = read_parameter_file(path or default_config_path())
     values.update(overrides)
     return from_flat({k: v for k, v in values.items() if k not in NODE_SETTINGS})

@@ -1,0 +1,241 @@
+"""sim_node in-process: topics, units, frames and stamps; commands; bad input; timing."""
+
+import math
+import time
+
+import numpy as np
+import pytest
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
+from geometry_msgs.msg import WrenchStamped
+from rclpy.parameter import Parameter
+from rclpy.parameter_client import AsyncParameterClient
+from sensor_msgs.msg import JointState
+from std_msgs.msg import Bool, Float64, Float64MultiArray
+from std_srvs.srv import Trigger
+
+from hunting_ros.model.params import to_flat, Config
+from hunting_ros.ros.sim_node import RELIABLE_10, SimNode
+from rosutil import LATCHED, Probe, make_executor, overrides, ros_context, spin_until
+
+TOPICS = {
+    "lateral_displacement": (Float64, RELIABLE_10),
+    "yaw_angle": (Float64, RELIABLE_10),
+    "wheelset_state": (JointState, RELIABLE_10),
+    "creep_forces/left": (WrenchStamped, RELIABLE_10),
+    "creep_forces/right": (WrenchStamped, RELIABLE_10),
+    "creep_coefficients": (Float64MultiArray, RELIABLE_10),
+    "flange_contact": (Bool, LATCHED),
+    "/diagnostics": (DiagnosticArray, RELIABLE_10),
+}
+
+
+def _stamp(msg):
+    return msg.header.stamp.sec + 1e-9 * msg.header.stamp.nanosec
+
+
+def _diag_values(msg):
+    return {kv.key: kv.value for kv in msg.status[0].values}
+
+
+def test_every_topic_types_units_frames_stamps():
+    """All outputs arrive with the right types, frames, increasing sim stamps, non-empty
+    arrays, SI magnitudes, and a latched flange flag that starts false."""
+    with ros_context() as ctx:
+        sim = SimNode(context=ctx, parameter_overrides=overrides(publish_rate=50.0))
+        probe = Probe(ctx, TOPICS)
+        ex = make_executor(ctx, sim, probe.node)
+        assert spin_until(ex, lambda: len(probe.msgs["wheelset_state"]) >= 40
+                          and probe.msgs["/diagnostics"], 15.0)
+        states = [m for m, _ in probe.msgs["wheelset_state"]]
+        stamps = [_stamp(m) for m in states]
+        assert np.all(np.diff(stamps) > 0)
+        assert np.allclose(np.diff(stamps), 0.02, atol=1e-9)  # 50 Hz in sim time
+        for msg in states:
+            assert list(msg.name) == ["x", "y", "z", "roll", "yaw", "spin"]
+            assert len(msg.position) == len(msg.velocity) == len(msg.effort) == 6
+        assert abs(states[-1].position[1]) < 0.01  # y in metres, not mm
+        for side in ("left", "right"):
+            wrenches = [m for m, _ in probe.msgs[f"creep_forces/{side}"]]
+            assert all(m.header.frame_id == f"wheel_{side}_contact" for m in wrenches)
+            assert np.all(np.diff([_stamp(m) for m in wrenches]) > 0)
+            assert 8000.0 < wrenches[-1].wrench.force.z < 9000.0  # N at 0 kN [N]
+        coeff = probe.last("creep_coefficients")
+        assert len(coeff.data) == 8
+        assert [d.label for d in coeff.layout.dim] == ["wheel_left_right", "f11,f12,f22,f33"]
+        assert 2e6 < coeff.data[0] < 4e6  # DCC f11 at 0 kN [N]
+        assert probe.last("flange_contact").data is False
+        diag = probe.last("/diagnostics")
+        assert diag.status[0].level == DiagnosticStatus.OK
+        values = _diag_values(diag)
+        for key in ("speed_mps", "axle_load_n", "real_time_factor_achieved", "overruns",
+                    "rejected_commands", "recorder"):
+            assert key in values
+        assert abs(probe.last("lateral_displacement").data) < 0.01
+
+
+def test_hunting_grows_flange_warns_then_decays():
+    """Above the critical speed hunting grows into flange contact (latched true, WARN with
+    side); below it the motion decays and the flag returns false."""
+    with ros_context() as ctx:
+        sim = SimNode(context=ctx, parameter_overrides=overrides(
+            real_time_factor=0.0, axle_load=120000.0, speed=20.0))
+        probe = Probe(ctx, TOPICS)
+        cmd = probe.node.create_publisher(Float64, "cmd/speed", RELIABLE_10)
+        ex = make_executor(ctx, sim, probe.node)
+        assert spin_until(ex, lambda: cmd.get_subscription_count() > 0, 10.0)
+        cmd.publish(Float64(data=60.0))  # 3dof DCC at 120 kN: V_cr = 42.7 m/s
+        assert spin_until(ex, lambda: probe.last("flange_contact") is not None
+                          and probe.last("flange_contact").data, 60.0)
+
+        def warnings():
+            return [m for m, _ in probe.msgs["/diagnostics"]
+                    if m.status[0].level == DiagnosticStatus.WARN]
+
+        assert spin_until(ex, warnings, 5.0), "no WARN while in flange contact"
+        warn = warnings()
+        values = _diag_values(warn[-1])
+        assert values["flange_side"] in ("left", "right")
+        assert float(values["flange_clearance_m"]) < 0.0
+        assert sim.get_parameter("speed").value == 60.0
+        cmd.publish(Float64(data=30.0))
+        t_cmd = sim.sim_time
+        assert spin_until(ex, lambda: sim.sim_time > t_cmd + 30.0, 120.0)
+        assert probe.last("flange_contact").data is False
+        # at factor 0 the probe sees a sample of the 100 Hz stream: judge by sim stamps
+        late = [abs(m.position[1]) for m, _ in probe.msgs["wheelset_state"]
+                if _stamp(m) > t_cmd + 25.0]
+        assert late and max(late) < 1e-3
+
+
+@pytest.mark.parametrize("contact, changes", [("dcc", True), ("scc", False)])
+def test_axle_load_command_changes_coefficients_only_under_dcc(contact, changes):
+    """cmd/axle_load 120 kN raises f11 ~4x under DCC (N^(2/3)); SCC keeps Table 2's."""
+    with ros_context() as ctx:
+        sim = SimNode(context=ctx, parameter_overrides=overrides(contact=contact))
+        probe = Probe(ctx, TOPICS)
+        cmd = probe.node.create_publisher(Float64, "cmd/axle_load", RELIABLE_10)
+        ex = make_executor(ctx, sim, probe.node)
+        assert spin_until(ex, lambda: probe.msgs["creep_coefficients"]
+                          and cmd.get_subscription_count() > 0, 10.0)
+        before = probe.last("creep_coefficients").data[0]
+        cmd.publish(Float64(data=120000.0))
+        assert spin_until(ex, lambda: sim.get_parameter("axle_load").value == 120000.0, 5.0)
+        assert spin_until(ex, lambda: probe.last("creep_forces/left").wrench.force.z > 6e4,
+                          5.0)
+        # past the reader's queue (depth 10) every coefficient message is from after the load
+        n0 = len(probe.msgs["creep_coefficients"])
+        assert spin_until(ex, lambda: len(probe.msgs["creep_coefficients"]) > n0 + 12, 5.0)
+        after = probe.last("creep_coefficients").data[0]
+        if changes:
+            assert after / before == pytest.approx(((17658 + 120000) / 17658) ** (2 / 3),
+                                                   rel=0.02)
+        else:
+            assert after == before == 6.728e6
+
+
+BAD_VALUES = [math.nan, math.inf, -math.inf, -5.0, 1e12]
+
+
+@pytest.mark.parametrize("topic, name", [("cmd/speed", "speed"),
+                                         ("cmd/axle_load", "axle_load")])
+def test_bad_commands_are_refused_and_counted(topic, name):
+    """NaN, +-inf, negative and huge commands are refused with a reason, counted on
+    /diagnostics; the last good value stays and the node keeps publishing sane values."""
+    with ros_context() as ctx:
+        sim = SimNode(context=ctx)
+        probe = Probe(ctx, TOPICS)
+        cmd = probe.node.create_publisher(Float64, topic, RELIABLE_10)
+        ex = make_executor(ctx, sim, probe.node)
+        assert spin_until(ex, lambda: cmd.get_subscription_count() > 0, 10.0)
+        good = sim.get_parameter(name).value
+        for value in BAD_VALUES:
+            cmd.publish(Float64(data=value))
+        assert spin_until(ex, lambda: sim.counters["rejected"] == len(BAD_VALUES), 10.0)
+        assert sim.get_parameter(name).value == good
+        n0 = len(probe.msgs["lateral_displacement"])
+        assert spin_until(ex, lambda: len(probe.msgs["lateral_displacement"]) > n0 + 20
+                          and _diag_values(probe.last("/diagnostics"))["rejected_commands"]
+                          == str(len(BAD_VALUES)), 10.0)
+        assert all(math.isfinite(m.data) and abs(m.data) < 0.01
+                   for m, _ in probe.msgs["lateral_displacement"][n0:])
+
+
+def _set(client, ex, name, value):
+    future = client.set_parameters([Parameter(name, value=value)])
+    assert spin_until(ex, future.done, 10.0)
+    return future.result().results[0]
+
+
+RUNTIME_BAD = [
+    ("speed", [math.nan, math.inf, -math.inf, -1.0, 0.0, 1e6, "fast", True]),
+    ("axle_load", [math.nan, math.inf, -math.inf, -1.0, 1e12, "heavy", False]),
+    ("real_time_factor", [math.nan, math.inf, -1.0, 1e9, "1"]),
+]
+
+
+def test_bad_parameters_are_refused_with_reasons():
+    """Every run-time parameter refuses NaN, +-inf, negative, huge and wrong-type values
+    with a reason naming the value; every structural parameter is read-only; the node
+    keeps the last good values and runs on."""
+    with ros_context() as ctx:
+        sim = SimNode(context=ctx)
+        probe = Probe(ctx, TOPICS)
+        client = AsyncParameterClient(probe.node, "sim_node")
+        ex = make_executor(ctx, sim, probe.node)
+        assert spin_until(ex, lambda: client.services_are_ready(), 10.0)
+        refused = 0
+        for name, values in RUNTIME_BAD:
+            good = sim.get_parameter(name).value
+            for value in values:
+                result = _set(client, ex, name, value)
+                assert not result.successful, (name, value)
+                assert f"`{name}`" in result.reason and repr(value) in result.reason
+                refused += 1
+            assert sim.get_parameter(name).value == good
+        assert sim.counters["rejected"] == refused
+        accepted = _set(client, ex, "speed", 35)  # an int is a valid speed
+        assert accepted.successful and sim.stepper.p[0] == 35.0
+        for name, default in to_flat(Config()).items():
+            if name in ("speed", "axle_load"):
+                continue
+            result = _set(client, ex, name, default)
+            assert not result.successful and "read-only" in result.reason.lower(), name
+        n0 = len(probe.msgs["lateral_displacement"])
+        assert spin_until(ex, lambda: len(probe.msgs["lateral_displacement"]) > n0 + 10, 5.0)
+
+
+def test_error_holds_until_reset():
+    """Past the derailment limit the node holds (ERROR on /diagnostics, sim time frozen);
+    the reset service restarts it from the initial state."""
+    with ros_context() as ctx:
+        sim = SimNode(context=ctx, parameter_overrides=overrides(
+            real_time_factor=0.0, speed=60.0, axle_load=120000.0, derailment_limit=0.005))
+        probe = Probe(ctx, TOPICS)
+        reset = probe.node.create_client(Trigger, "reset")
+        ex = make_executor(ctx, sim, probe.node)
+        assert spin_until(ex, lambda: probe.last("/diagnostics") is not None
+                          and probe.last("/diagnostics").status[0].level
+                          == DiagnosticStatus.ERROR, 60.0)
+        assert "derailment limit" in probe.last("/diagnostics").status[0].message
+        frozen = sim.sim_time
+        spin_until(ex, lambda: False, 0.5)
+        assert sim.sim_time == frozen
+        assert spin_until(ex, reset.service_is_ready, 5.0)
+        future = reset.call_async(Trigger.Request())
+        assert spin_until(ex, future.done, 5.0) and future.result().success
+        assert spin_until(ex, lambda: sim.sim_time > frozen + 0.1, 5.0)
+        assert abs(sim.stepper.state[1]) < 0.005
+
+
+def test_real_time_factor_one_holds_over_ten_seconds():
+    """At factor 1 sim time keeps up with wall time: achieved factor >= 0.98 over 10 s
+    (one-sided and generous: shared machines only ever slow it down)."""
+    with ros_context() as ctx:
+        sim = SimNode(context=ctx, parameter_overrides=overrides(publish_rate=100.0))
+        ex = make_executor(ctx, sim)
+        spin_until(ex, lambda: sim.sim_time > 0.5, 5.0)
+        t0, s0 = time.monotonic(), sim.sim_time
+        spin_until(ex, lambda: time.monotonic() - t0 > 10.0, 11.0)
+        factor = (sim.sim_time - s0) / (time.monotonic() - t0)
+        assert factor >= 0.98, factor
+        assert factor <= 1.01, factor
