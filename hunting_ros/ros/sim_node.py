@@ -10,7 +10,9 @@ stepper from a timer on the steady clock, converts results to messages. The phys
 from __future__ import annotations
 
 import dataclasses
+import signal
 import sys
+import threading
 import time
 
 import rclpy
@@ -19,10 +21,11 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import WrenchStamped
 from rcl_interfaces.msg import ParameterDescriptor, SetParametersResult
 from rclpy.clock import Clock, ClockType
-from rclpy.executors import ExternalShutdownException
+from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.signals import SignalHandlerOptions
 from rosgraph_msgs.msg import Clock as ClockMsg
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Bool, Float64, Float64MultiArray, MultiArrayDimension
@@ -317,14 +320,31 @@ class SimNode(Node):
                 "lag_resets": self._lag_resets, "steps": self._steps}
 
 
+def spin_until_signal(node: Node) -> None:
+    """Spin ``node`` until SIGINT or SIGTERM.
+
+    rclpy's own handlers shut the context down from another thread, which races with the
+    executor's next wait set ("the given context is not valid", ros2/rclpy#398); here the
+    signal only sets a flag and the loop ends between callbacks, so shutdown is orderly.
+    """
+    stop = threading.Event()
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(sig, lambda *_: stop.set())
+    executor = SingleThreadedExecutor(context=node.context)
+    executor.add_node(node)
+    while not stop.is_set() and node.context.ok():
+        executor.spin_once(timeout_sec=0.05)
+    executor.remove_node(node)
+
+
 def main(args=None) -> int:
     """Entry point of ``ros2 run hunting_ros sim_node`` (Jazzy form)."""
-    rclpy.init(args=args)
+    rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
     node = None
     status = 0
     try:
         node = SimNode()
-        rclpy.spin(node)
+        spin_until_signal(node)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     except ParameterError as exc:

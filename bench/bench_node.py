@@ -1,0 +1,67 @@
+"""Benchmark of sim_node's stepping: achieved real-time factor, overruns, unthrottled speed.
+
+Prints, for 3dof-dcc and 2dof-scc: the achieved factor and the share of overrun ticks at
+factor 1 with 100 Hz and 1 kHz publishing, and the factor reached at factor 0 (as fast as
+possible) with 100 Hz publishing. In-process node, a subscriber on every output topic in
+the same process. Run: ``source .ci/env && python bench/bench_node.py [--seconds S]``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import random
+import sys
+import time
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "test"))
+os.environ.setdefault("ROS_DOMAIN_ID", str(random.randint(101, 200)))
+os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
+
+from rosutil import make_executor, overrides, ros_context, spin_until  # noqa: E402
+
+from hunting_ros.ros.sim_node import SimNode  # noqa: E402
+
+CASES = [("3dof", "dcc"), ("2dof", "scc")]
+
+
+def run(model: str, contact: str, rate: float, factor: float, seconds: float) -> dict:
+    """One node run; returns achieved factor and overrun share."""
+    with ros_context() as ctx:
+        node = SimNode(context=ctx, parameter_overrides=overrides(
+            model=model, contact=contact, publish_rate=rate, real_time_factor=factor,
+            speed=50.0))
+        from test_sim_node import TOPICS  # the same subscriptions the tests use
+        from rosutil import Probe
+        probe = Probe(ctx, TOPICS)
+        ex = make_executor(ctx, node, probe.node)
+        spin_until(ex, lambda: node.sim_time > 0.2, 10.0)  # warm-up (JIT, discovery)
+        c0 = node.counters
+        t0, s0 = time.monotonic(), node.sim_time
+        spin_until(ex, lambda: False, seconds)
+        wall = time.monotonic() - t0
+        c1 = node.counters
+        ticks = c1["ticks"] - c0["ticks"]
+        return {"factor": (node.sim_time - s0) / wall,
+                "overrun_pct": 100.0 * (c1["overruns"] - c0["overruns"]) / max(ticks, 1),
+                "lag_resets": c1["lag_resets"] - c0["lag_resets"]}
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[1])
+    parser.add_argument("--seconds", type=float, default=10.0, help="wall time per run")
+    args = parser.parse_args()
+    print(f"sim_node benchmark, {args.seconds:g} s wall per run, time_step 0.5 ms")
+    print(f"{'case':10} {'publish':>8} {'target':>7} {'achieved':>9} {'overruns':>9} "
+          f"{'lag resets':>10}")
+    for model, contact in CASES:
+        for rate, factor in ((100.0, 1.0), (1000.0, 1.0), (100.0, 0.0)):
+            r = run(model, contact, rate, factor, args.seconds)
+            target = "max" if factor == 0 else f"{factor:g}"
+            print(f"{model}-{contact:5} {rate:7.0f}Hz {target:>7} {r['factor']:9.3f} "
+                  f"{r['overrun_pct']:8.2f}% {r['lag_resets']:10d}", flush=True)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,105 @@
+"""sim_node as a user starts it: a separate process, discovered over DDS on localhost."""
+
+import math
+import os
+import signal
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+from rclpy.parameter import Parameter
+from rclpy.parameter_client import AsyncParameterClient
+from std_msgs.msg import Float64
+
+from hunting_ros.ros.sim_node import RELIABLE_10
+from rosutil import Probe, make_executor, ros_context, spin_until
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def launch(tmp_path, command, *ros_args):
+    """Start ``command`` with ``--ros-args ros_args``; output into files in tmp_path."""
+    out = open(tmp_path / "stdout.txt", "w")
+    err = open(tmp_path / "stderr.txt", "w")
+    args = list(command) + (["--ros-args", *ros_args] if ros_args else [])
+    return subprocess.Popen(args, stdout=out, stderr=err, stdin=subprocess.DEVNULL,
+                            cwd=tmp_path, env=dict(os.environ))
+
+
+MODULE = [sys.executable, "-m", "hunting_ros.ros.sim_node"]
+
+
+def _stop(proc, sig):
+    proc.send_signal(sig)
+    try:
+        return proc.wait(timeout=20)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        raise
+
+
+def _set(client, ex, name, value):
+    future = client.set_parameters([Parameter(name, value=value)])
+    assert spin_until(ex, future.done, 10.0)
+    return future.result().results[0]
+
+
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM], ids=["SIGINT", "SIGTERM"])
+def test_subprocess_discovered_commanded_and_stopped(tmp_path, sig):
+    """A probe process finds the node, receives its topics, sets parameters (accepted and
+    refused with reasons), and the signal ends the node with status 0, no traceback."""
+    proc = launch(tmp_path, MODULE, "-p", "publish_rate:=50.0", "--params-file",
+                  str(ROOT / "config" / "wheelset.yaml"))
+    try:
+        with ros_context() as ctx:
+            probe = Probe(ctx, {"lateral_displacement": (Float64, RELIABLE_10)})
+            client = AsyncParameterClient(probe.node, "sim_node")
+            ex = make_executor(ctx, probe.node)
+            assert spin_until(ex, lambda: len(probe.msgs["lateral_displacement"]) >= 10,
+                              60.0), (tmp_path / "stderr.txt").read_text()
+            assert spin_until(ex, client.services_are_ready, 10.0)
+            assert _set(client, ex, "speed", 25.0).successful
+            refused = _set(client, ex, "speed", math.nan)
+            assert not refused.successful and "nan" in refused.reason
+            read_only = _set(client, ex, "model", "2dof")
+            assert not read_only.successful and "read-only" in read_only.reason.lower()
+            future = client.get_parameters(["speed"])
+            assert spin_until(ex, future.done, 10.0)
+            assert future.result().values[0].double_value == 25.0
+            n0 = len(probe.msgs["lateral_displacement"])
+            assert spin_until(ex, lambda: len(probe.msgs["lateral_displacement"]) > n0 + 5,
+                              10.0)
+    finally:
+        status = _stop(proc, sig)
+    stderr = (tmp_path / "stderr.txt").read_text()
+    assert status == 0, stderr
+    assert "Traceback" not in stderr
+
+
+def test_bad_start_parameter_exits_2_with_one_line(tmp_path):
+    """A bad value at start (negative speed) ends the node at once: status 2, one line
+    naming the value."""
+    proc = launch(tmp_path, MODULE, "-p", "speed:=-3.0")
+    status = proc.wait(timeout=60)
+    stderr = (tmp_path / "stderr.txt").read_text().strip().splitlines()
+    assert status == 2
+    assert stderr == ["sim_node: error: `speed` must be in (0, 150] m/s, got -3.0"]
+
+
+def test_ros2_run_wrapper_of_pip_install(tmp_path):
+    """The wrapper installed to <prefix>/lib/hunting_ros/sim_node (where `ros2 run` looks)
+    starts the node with the environment's python and stops cleanly."""
+    wrapper = Path(sys.prefix) / "lib" / "hunting_ros" / "sim_node"
+    assert wrapper.is_file() and os.access(wrapper, os.X_OK), \
+        f"{wrapper} missing: install with .ci/setup (pip install .)"
+    proc = launch(tmp_path, [str(wrapper)])
+    try:
+        with ros_context() as ctx:
+            probe = Probe(ctx, {"lateral_displacement": (Float64, RELIABLE_10)})
+            ex = make_executor(ctx, probe.node)
+            assert spin_until(ex, lambda: len(probe.msgs["lateral_displacement"]) >= 5,
+                              60.0), (tmp_path / "stderr.txt").read_text()
+    finally:
+        status = _stop(proc, signal.SIGTERM)
+    assert status == 0, (tmp_path / "stderr.txt").read_text()
