@@ -99,13 +99,24 @@ def hertz_semi_axes(normal_load, yaw, k12, k3, d1, d2, exact):
     """
     if normal_load <= 0.0:
         return 0.0, 0.0
+    m, n = hertz_shape(yaw, k3, d1, d2, exact)
+    scale = hertz_scale(normal_load, k12, k3)
+    return m * scale, n * scale
+
+
+@njit(cache=True)
+def hertz_scale(normal_load, k12, k3):
+    """[3 pi N (K1 + K2) / (4 K3)]^(1/3) of seed Eqs. 38-39 [m]."""
+    return (3.0 * math.pi * normal_load * k12 / (4.0 * k3)) ** (1.0 / 3.0)
+
+
+@njit(cache=True)
+def hertz_shape(yaw, k3, d1, d2, exact):
+    """Hertz m, n at yaw angle ``yaw``: the ellipse's shape, which does not depend on N."""
     theta = hertz_theta_deg(yaw, k3, d1, d2)
     if exact:
-        m, n = hertz_mn_exact(theta)
-    else:
-        m, n = hertz_m_fit(theta), hertz_n_fit(theta)
-    scale = (3.0 * math.pi * normal_load * k12 / (4.0 * k3)) ** (1.0 / 3.0)  # seed Eqs. 38-39
-    return m * scale, n * scale
+        return hertz_mn_exact(theta)
+    return hertz_m_fit(theta), hertz_n_fit(theta)
 
 
 @njit(cache=True)
@@ -117,6 +128,18 @@ def kalker_coefficients(b_over_a):
     c23 = 0.8630 * r ** -1.2200 + 0.6391
     c33 = 0.7695 * r ** 1.0080 + 0.4180
     return c11, c22, c23, c33
+
+
+@njit(cache=True)
+def creep_coefficients_from_shape(scale, m, n, c11, c22, c23, c33, shear):
+    """Seed Eqs. 32-35 with a = m scale, b = n scale and Kalker C_ij already evaluated
+    (the shape depends on psi only, the scale on N only: the 3dof iterates on the scale)."""
+    if scale <= 0.0:
+        return 0.0, 0.0, 0.0, 0.0
+    ab = m * n * scale * scale
+    g_ab = shear * ab
+    root = math.sqrt(ab)
+    return g_ab * c22, g_ab * root * c23, g_ab * ab * c33, g_ab * c11
 
 
 @njit(cache=True)

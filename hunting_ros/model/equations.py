@@ -18,25 +18,39 @@ import math
 import numpy as np
 from numba import njit
 
-from .contact import creep_coefficients, hertz_semi_axes
+from .contact import creep_coefficients_from_shape, hertz_scale, hertz_shape, kalker_coefficients
 from .forces import damper_force, flange_force
 from .layout import Out, P, State
 
 
 @njit(cache=True)
-def wheel_coefficients(p, normal_load, yaw, out, side):
+def contact_shape(p, yaw):
+    """Hertz m, n and Kalker C11, C22, C23, C33 at yaw ``yaw`` (DCC; independent of N)."""
+    if p[P.DCC] < 0.5:
+        return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
+    m, n = hertz_shape(yaw, p[P.HERTZ_K3], p[P.HERTZ_D1], p[P.HERTZ_D2],
+                       p[P.HERTZ_EXACT] > 0.5)
+    c11, c22, c23, c33 = kalker_coefficients(n / m)
+    return m, n, c11, c22, c23, c33
+
+
+@njit(cache=True)
+def wheel_coefficients(p, normal_load, shape, out, side):
     """Creep coefficients of one wheel into ``out``: Table 2 (SCC) or seed Eqs. 32-47 (DCC).
 
+    :param shape: ``contact_shape(p, yaw)`` of this evaluation
     :param side: 0 left, 1 right (selects the Out slots)
     """
     base = Out.F11_L if side == 0 else Out.F11_R
     axes = Out.A_AX_L if side == 0 else Out.A_AX_R
     if p[P.DCC] > 0.5:
-        a_ax, b_ax = hertz_semi_axes(normal_load, yaw, p[P.HERTZ_K12], p[P.HERTZ_K3],
-                                     p[P.HERTZ_D1], p[P.HERTZ_D2], p[P.HERTZ_EXACT] > 0.5)
-        f11, f12, f22, f33 = creep_coefficients(a_ax, b_ax, p[P.SHEAR])
-        out[axes] = a_ax
-        out[axes + 1] = b_ax
+        m, n, c11, c22, c23, c33 = shape
+        scale = hertz_scale(normal_load, p[P.HERTZ_K12], p[P.HERTZ_K3]) if normal_load > 0.0 \
+            else 0.0
+        f11, f12, f22, f33 = creep_coefficients_from_shape(scale, m, n, c11, c22, c23, c33,
+                                                           p[P.SHEAR])
+        out[axes] = m * scale
+        out[axes + 1] = n * scale
     else:
         f11, f12, f22, f33 = p[P.F11], p[P.F12], p[P.F22], p[P.F33]
         out[axes] = 0.0
@@ -62,8 +76,9 @@ def deriv2(s, p, ds, out):
     kphi = p[P.KPHI]
     weight = m * p[P.G_ACC] + p[P.W_EXT]
     normal = 0.5 * weight / math.cos(p[P.DELTA0])  # seed Eq. 13 with z_ddot = 0, no roll
-    wheel_coefficients(p, normal, yaw, out, 0)
-    wheel_coefficients(p, normal, yaw, out, 1)
+    shape = contact_shape(p, yaw)
+    wheel_coefficients(p, normal, shape, out, 0)
+    wheel_coefficients(p, normal, shape, out, 1)
     f11, f12, f22, f33 = out[Out.F11_L], out[Out.F12_L], out[Out.F22_L], out[Out.F33_L]
     spin = p[P.SW_SPIN]
     # lateral creepage, seed Eq. 27 linearised; roll rate from seed Eq. 22 when switched on
@@ -108,26 +123,37 @@ def deriv2(s, p, ds, out):
 
 
 @njit(cache=True)
-def solve_small(mat, rhs, n):
-    """Solve mat[:n, :n] x = rhs[:n] in place (Gauss, partial pivoting); x in rhs."""
+def lu_factor(mat, piv, n):
+    """LU factorisation of mat[:n, :n] in place with partial pivoting (row swaps in piv)."""
     for col in range(n):
-        piv = col
-        best = abs(mat[col, col])
+        best = col
         for row in range(col + 1, n):
-            if abs(mat[row, col]) > best:
-                best = abs(mat[row, col])
-                piv = row
-        if piv != col:
+            if abs(mat[row, col]) > abs(mat[best, col]):
+                best = row
+        piv[col] = best
+        if best != col:
             for k in range(n):
-                mat[col, k], mat[piv, k] = mat[piv, k], mat[col, k]
-            rhs[col], rhs[piv] = rhs[piv], rhs[col]
+                mat[col, k], mat[best, k] = mat[best, k], mat[col, k]
         inv = 1.0 / mat[col, col]
         for row in range(col + 1, n):
-            factor = mat[row, col] * inv
+            mat[row, col] *= inv
+            factor = mat[row, col]
             if factor != 0.0:
-                for k in range(col, n):
+                for k in range(col + 1, n):
                     mat[row, k] -= factor * mat[col, k]
-                rhs[row] -= factor * rhs[col]
+
+
+@njit(cache=True)
+def lu_solve(mat, piv, rhs, n):
+    """Solve with the factors of :func:`lu_factor`; the solution replaces rhs."""
+    for col in range(n):
+        if piv[col] != col:
+            rhs[col], rhs[piv[col]] = rhs[piv[col]], rhs[col]
+    for row in range(n):
+        acc = rhs[row]
+        for k in range(row):
+            acc -= mat[row, k] * rhs[k]
+        rhs[row] = acc
     for row in range(n - 1, -1, -1):
         acc = rhs[row]
         for k in range(row + 1, n):
@@ -213,11 +239,40 @@ def deriv3(s, p, ds, out):
     n_l = 0.5 * gravity / cd0  # first guess: static split
     n_r = n_l
     iterations = int(p[P.DCC_ITER]) if p[P.DCC] > 0.5 else 1
-    mat = np.empty((6, 6))
+    # the matrix of the unknowns does not depend on the creep coefficients: factor once
+    # unknowns: 0 y_dd, 1 psi_dd, 2 x_dd, 3 theta_dd, 4 N_L, 5 N_R
+    mat = np.zeros((6, 6))
+    piv = np.empty(6, dtype=np.int64)
     rhs = np.empty(6)
+    mat[0, 2] = m  # seed Eq. 11
+    mat[0, 4] = -nlx
+    mat[0, 5] = -nrx
+    mat[1, 0] = m  # seed Eq. 12
+    mat[1, 4] = -nly
+    mat[1, 5] = -nry
+    mat[2, 0] = m * 2.0 * cz * y  # seed Eq. 13 with z_dd from seed Eq. 21
+    mat[2, 1] = m * z_yaw
+    mat[2, 4] = -nlz
+    mat[2, 5] = -nrz
+    mat[3, 0] = ix * kphi  # seed Eq. 14: roll about i1, phi_dd = kphi y_dd (seed Eq. 22)
+    mat[3, 4] = -c_l
+    mat[3, 5] = c_r
+    mat[4, 1] = iy * sph  # seed Eq. 15: spin about the axle
+    mat[4, 3] = iy
+    mat[5, 1] = iz * cph  # seed Eq. 16: about kw (yaw)
+    lu_factor(mat, piv, 6)
+    # right-hand sides without creep forces
+    base0 = -p[P.SW_LONG] * 2.0 * p[P.KPSI] * x  # longitudinal springs, MODEL.md E9
+    base1 = -2.0 * (p[P.KY] * y + p[P.CY] * vy) - flange  # seed Eqs. 17, 19
+    base2 = -gravity - m * z_acc0
+    base3 = -(iz - iy) * vyaw * vyaw * sph * cph + iy * vyaw * cph * spin_rate
+    base4 = -iy * vyaw * vroll * cph - (ix - iz) * vroll * vyaw * cph
+    base5 = iz * vyaw * vroll * sph - iy * vroll * (spin_rate + vyaw * sph) \
+        + ix * vyaw * vroll * sph  # the gyroscopic terms the seed calls w(...)
+    shape = contact_shape(p, yaw)
     for _ in range(iterations):
-        wheel_coefficients(p, n_l, yaw, out, 0)
-        wheel_coefficients(p, n_r, yaw, out, 1)
+        wheel_coefficients(p, n_l, shape, out, 0)
+        wheel_coefficients(p, n_r, shape, out, 1)
         fx_l = -out[Out.F33_L] * xi_xl  # seed Eq. 23
         fy_l = -out[Out.F11_L] * xi_yl - out[Out.F12_L] * xi_sl  # seed Eq. 24
         mz_l = out[Out.F12_L] * xi_yl - out[Out.F22_L] * xi_sl  # seed Eq. 25
@@ -237,41 +292,13 @@ def deriv3(s, p, ds, out):
         mx = mlx + mrx + mz_l * nlx + mz_r * nrx
         my = mly + mry + mz_l * nly + mz_r * nry
         mzz = mlz + mrz + mz_l * nlz + mz_r * nrz + m_vertical
-        m_i1 = mx * i1x + my * i1y
-        m_jw = mx * jwx + my * jwy + mzz * jwz
-        m_kw = mx * kwx + my * kwy + mzz * kwz
-        mat[:, :] = 0.0
-        # unknowns: 0 y_dd, 1 psi_dd, 2 x_dd, 3 theta_dd, 4 N_L, 5 N_R
-        # seed Eq. 11 (+ longitudinal springs, MODEL.md E9)
-        mat[0, 2] = m
-        mat[0, 4] = -nlx
-        mat[0, 5] = -nrx
-        rhs[0] = flx + frx - p[P.SW_LONG] * 2.0 * p[P.KPSI] * x
-        # seed Eq. 12 with the suspension of seed Eq. 17 and the flange of seed Eq. 19
-        mat[1, 0] = m
-        mat[1, 4] = -nly
-        mat[1, 5] = -nry
-        rhs[1] = fly + fry - 2.0 * (p[P.KY] * y + p[P.CY] * vy) - flange
-        # seed Eq. 13 with z_dd from seed Eq. 21
-        mat[2, 0] = m * 2.0 * cz * y
-        mat[2, 1] = m * z_yaw
-        mat[2, 4] = -nlz
-        mat[2, 5] = -nrz
-        rhs[2] = flz + frz - gravity - m * z_acc0
-        # seed Eq. 14: roll about i1, phi_dd = kphi y_dd (seed Eq. 22)
-        mat[3, 0] = ix * kphi
-        mat[3, 4] = -c_l
-        mat[3, 5] = c_r
-        rhs[3] = m_i1 - (iz - iy) * vyaw * vyaw * sph * cph + iy * vyaw * cph * spin_rate
-        # seed Eq. 15: spin about the axle
-        mat[4, 1] = iy * sph
-        mat[4, 3] = iy
-        rhs[4] = m_jw - iy * vyaw * vroll * cph - (ix - iz) * vroll * vyaw * cph
-        # seed Eq. 16: about kw (yaw), with the gyroscopic terms the seed calls w(...)
-        mat[5, 1] = iz * cph
-        rhs[5] = (m_kw + iz * vyaw * vroll * sph - iy * vroll * (spin_rate + vyaw * sph)
-                  + ix * vyaw * vroll * sph)
-        solve_small(mat, rhs, 6)
+        rhs[0] = flx + frx + base0
+        rhs[1] = fly + fry + base1
+        rhs[2] = flz + frz + base2
+        rhs[3] = mx * i1x + my * i1y + base3
+        rhs[4] = mx * jwx + my * jwy + mzz * jwz + base4
+        rhs[5] = mx * kwx + my * kwy + mzz * kwz + base5
+        lu_solve(mat, piv, rhs, 6)
         n_l = rhs[4]
         n_r = rhs[5]
     ds[State.X] = vx

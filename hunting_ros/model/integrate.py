@@ -89,6 +89,40 @@ def rk4_advance(s, p, dt, n_steps, work, out):
     return n_steps, substeps
 
 
+RECORD_COLUMNS = (State.Y, State.YAW, State.VY, State.VYAW)  # + speed as the last column
+
+
+@njit(cache=True)
+def rk4_record(s, p, dt, n_samples, every, speed_rate, work, out, rec):
+    """Advance ``s`` by ``n_samples * every`` steps, recording y, psi, y_dot, psi_dot and
+    the speed into ``rec[k]`` every ``every`` steps; the speed changes by ``speed_rate``
+    [m/s^2] per simulated second (0: constant; the ramp of the GENSYS one-run method).
+
+    :returns: number of samples recorded (fewer if the state went non-finite)
+    """
+    v0 = p[P.SPEED]
+    steps = 0
+    for k in range(n_samples):
+        if speed_rate != 0.0:
+            for _ in range(every):
+                p[P.SPEED] = max(v0 + speed_rate * steps * dt, 0.1)
+                done, _sub = rk4_advance(s, p, dt, 1, work, out)
+                if done != 1:
+                    return k
+                steps += 1
+        else:
+            done, _sub = rk4_advance(s, p, dt, every, work, out)
+            if done != every:
+                return k
+            steps += every
+        rec[k, 0] = s[State.Y]
+        rec[k, 1] = s[State.YAW]
+        rec[k, 2] = s[State.VY]
+        rec[k, 3] = s[State.VYAW]
+        rec[k, 4] = p[P.SPEED]
+    return n_samples
+
+
 def initial_state(y0: float = 0.0) -> np.ndarray:
     """State at rest on the centre line but for a lateral offset ``y0`` [m]."""
     s = np.zeros(N_STATE)
