@@ -88,3 +88,15 @@ def test_nonfinite_state_is_reported():
     run = simulate(config, 0.01, state0=s0)
     assert not run.success
     assert "not finite" in run.message
+
+
+def test_numba_cache_is_keyed_by_every_model_source():
+    """The kernels' cache folder changes with any model source file (numba alone would
+    keep a stale caller of a changed kernel, see hunting_ros/model/__init__.py)."""
+    import numba
+
+    from hunting_ros.model import _numba_cache_dir
+
+    assert numba.config.CACHE_DIR == str(_numba_cache_dir())
+    sources = sorted(_numba_cache_dir().parent.parent.glob("*.py"))
+    assert {p.name for p in sources} >= {"equations.py", "integrate.py", "contact.py"}

@@ -1,8 +1,32 @@
 """Wheelset physics (seed sections 2-3): no ROS, no I/O beyond reading a config file."""
 
-from .integrate import SimulationResult, Stepper, simulate
-from .layout import Out, P, State
-from .params import Config, ParameterError, load_config
+import hashlib
+import os
+from pathlib import Path
+
+
+def _numba_cache_dir() -> Path:
+    """A numba cache folder keyed by the source of every model module.
+
+    numba invalidates a cached kernel only when its own file changes, not when a kernel it
+    calls (in another file) does: rk4_advance in integrate.py would keep running an old
+    equations.deriv. Keying the folder by all sources makes any change recompile.
+    """
+    here = Path(__file__).resolve().parent
+    digest = hashlib.sha256()
+    for path in sorted(here.glob("*.py")):
+        digest.update(path.name.encode() + path.read_bytes())
+    return here / "__pycache__" / f"numba-{digest.hexdigest()[:16]}"
+
+
+if "NUMBA_CACHE_DIR" not in os.environ:
+    import numba
+
+    numba.config.CACHE_DIR = str(_numba_cache_dir())
+
+from .integrate import SimulationResult, Stepper, simulate  # noqa: E402
+from .layout import Out, P, State  # noqa: E402
+from .params import Config, ParameterError, load_config  # noqa: E402
 
 __all__ = ["Config", "Out", "P", "ParameterError", "SimulationResult", "State", "Stepper",
            "load_config", "simulate"]

@@ -1,0 +1,369 @@
+"""
+Brute-force bifurcation sweeps, nonlinear critical speeds, period doubling, phase portraits.
+
+Every simulated point is one call of :func:`run_point` on plain arguments (a flat config
+dict, a speed, a branch, a duration), so the same work runs serially, on local processes
+(``jobs``) or on a Dask cluster (``scheduler``) with identical results. docs/ANALYSIS.md
+defines every quantity; the three critical speeds are never conflated:
+
+- linear (Hopf) critical speed: eigenvalues (``critical_speed.py``);
+- nonlinear critical speed: the lowest speed at which a limit cycle persists, by a slow
+  deceleration run from hunting (GENSYS one-run method) and by brute force from a large
+  disturbance;
+- flange-onset speed: the lowest speed at which a steady motion touches the flange, the
+  amplitude jump the seed calls hunting velocity.
+"""
+
+from __future__ import annotations
+
+import math
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from dataclasses import dataclass, field
+from multiprocessing import get_context
+from typing import Any, Callable, Iterable, Sequence
+
+import numpy as np
+
+from ..model.integrate import initial_state, rk4_record
+from ..model.layout import N_OUT, N_STATE
+from ..model.params import Config, from_flat, to_flat
+from ..model.system import pack
+from .critical_speed import linear_critical_speed
+from .steady import (crossing_frequency, distinct, envelopes, poincare_peaks,
+                     steady_state)
+
+SAMPLE_DT = 0.002  # [s] recording interval of sweep runs
+BRANCH_Y0 = {"small": 1e-4, "large": 0.011}  # initial y [m]; 11 mm starts in flange contact
+AMP_FLOOR = 5e-5  # [m] steady amplitude above which a point counts as hunting
+HOPF_MARGIN = 0.5  # [m/s] limit cycles this far below V_H make the Hopf point subcritical
+RAMP_RATE = -0.01  # [m/s^2] deceleration of the one-run method
+RAMP_SETTLE = 10.0  # [s] at the top speed before the ramp starts
+RAMP_WINDOW = 1.0  # [s] envelope window of the ramp
+REFINE_POINTS = 4  # extra speeds inside the bracketing grid interval (resolution step/5)
+
+
+@dataclass(frozen=True)
+class Case:
+    """One model x contact x load combination."""
+
+    model: str
+    contact: str
+    axle_load: float  # [N]
+
+    @property
+    def label(self) -> str:
+        """Short label for plots: '3dof dcc 18 kN'."""
+        return f"{self.model} {self.contact} {self.axle_load / 1000:g} kN"
+
+
+def _config(flat: dict, case: Case, **extra: Any) -> Config:
+    return from_flat({**flat, "model": case.model, "contact": case.contact,
+                      "axle_load": case.axle_load, **extra})
+
+
+def _record(config: Config, y0: float, duration: float, speed_rate: float = 0.0,
+            state: np.ndarray | None = None) -> tuple[np.ndarray, int, np.ndarray]:
+    p = pack(config)
+    s = initial_state(y0) if state is None else state.copy()
+    dt = config.operating.time_step
+    every = max(1, int(round(SAMPLE_DT / dt)))
+    n = int(round(duration / (every * dt)))
+    rec = np.zeros((n, 5))
+    done = rk4_record(s, p, dt, n, every, speed_rate, np.zeros((5, N_STATE)),
+                      np.zeros(N_OUT), rec)
+    return rec, done, s
+
+
+MAX_EXTENSIONS = 3  # a run not yet at rest or settled is extended up to 3 more durations
+
+
+def run_point(flat: dict, case: Case, speed: float, branch: str, duration: float) -> dict:
+    """Simulate one point of a sweep and measure its steady state (JSON point object).
+
+    A run that has not converged (rest, settled or a geometric decay) after ``duration`` is
+    continued, up to MAX_EXTENSIONS more times (near bifurcations the transients are
+    slow); an irregular one only once.
+    """
+    config = _config(flat, case, speed=speed)
+    point = {"speed_mps": float(speed), "branch": branch}
+    chunks, state, y0 = [], None, BRANCH_Y0[branch]
+    for _ in range(MAX_EXTENSIONS + 1):
+        rec, done, state = _record(config, y0, duration, state=state)
+        chunks.append(rec[:done])
+        if done < len(rec):
+            return {**point, "max_abs_y_m": None, "max_abs_psi_rad": None, "y_peaks_m": [],
+                    "frequency_hz": None, "flange_contact": None, "steady": "failed",
+                    "hunting": False, "simulated_s": len(chunks) * duration}
+        rec = np.concatenate(chunks)
+        st = steady_state(rec[:, 0], SAMPLE_DT)
+        if st.converged or (st.status == "irregular" and len(chunks) >= 2):
+            break  # irregular (chaos, beating) once confirmed: more time will not settle it
+    y, yaw, vy = rec[:, 0], rec[:, 1], rec[:, 2]
+    part = slice(st.start, None)
+    y_max = float(np.abs(y[part]).max())
+    scale = st.amplitude / y_max if y_max > 0 else 0.0
+    hunting = (st.amplitude > AMP_FLOOR and st.status in ("settled", "irregular")) \
+        or st.status == "growing"
+    tail = slice(max(st.start, len(y) - len(y) // 4), None)  # Poincare set: last quarter
+    peaks = poincare_peaks(y[tail], vy[tail])
+    return {**point,
+            "max_abs_y_m": st.amplitude,
+            "max_abs_psi_rad": float(np.abs(yaw[part]).max() * scale),
+            "y_peaks_m": distinct(peaks[peaks > AMP_FLOOR]) if hunting else [],
+            "frequency_hz": crossing_frequency(y[part], vy[part], SAMPLE_DT),
+            "flange_contact": bool(hunting and y_max > config.wheelset.delta),
+            "steady": st.status,
+            "hunting": bool(hunting),
+            "simulated_s": len(chunks) * duration}
+
+
+RAMP_FAST = -0.5  # [m/s^2] from the top speed down to V_H + RAMP_SLOW_FROM
+RAMP_SLOW_FROM = 3.0  # [m/s] above the linear critical speed the slow ramp starts
+COLLAPSE_FRACTION = 0.05  # envelope fraction (of its value where the slow ramp starts)
+
+
+RAMP_CHUNK = 50.0  # [s] the slow ramp runs in chunks and stops once the cycle collapsed
+
+
+def run_ramp(flat: dict, case: Case, speed_max: float, speed_min: float,
+             linear_speed: float | None) -> dict:
+    """One-run method (GENSYS): settle on the hunting cycle at ``speed_max`` from a large
+    disturbance, decelerate fast to V_H + 3 m/s, settle there, then decelerate at RAMP_RATE
+    towards ``speed_min``. The nonlinear critical speed is where the envelope falls below
+    COLLAPSE_FRACTION of its value at the start of the slow ramp (docs/ANALYSIS.md; the
+    slow relaxation near the bifurcation makes this lag the true value a little).
+    """
+    config = _config(flat, case, speed=speed_max)
+    _, _, state = _record(config, BRANCH_Y0["large"], RAMP_SETTLE)
+    slow_from = speed_max if linear_speed is None else min(speed_max,
+                                                           linear_speed + RAMP_SLOW_FROM)
+    if slow_from < speed_max:
+        rec, done, state = _record(config, 0.0, (speed_max - slow_from) / abs(RAMP_FAST),
+                                   RAMP_FAST, state)
+        slow_from = max(float(rec[done - 1, 4]), 0.1)
+        config = _config(flat, case, speed=slow_from)
+    _, _, state = _record(config, 0.0, 2 * RAMP_SETTLE, state=state)  # onto this branch
+    per = int(round(RAMP_WINDOW / SAMPLE_DT))
+    speed, envs, speeds, collapse, first = slow_from, [], [], None, None
+    while speed > speed_min and collapse is None:
+        chunk = min(RAMP_CHUNK, (speed - speed_min) / abs(RAMP_RATE))
+        if chunk < RAMP_WINDOW:
+            break
+        rec, done, state = _record(_config(flat, case, speed=speed), 0.0, chunk, RAMP_RATE,
+                                   state)
+        rec = rec[:done]
+        env = envelopes(rec[:, 0], per)
+        envs.extend(env.tolist())
+        speeds.extend(rec[per // 2::per, 4][:len(env)].tolist())
+        speed = float(rec[-1, 4])
+        first = envs[0] if first is None else first
+        if first <= AMP_FLOOR:
+            break  # no hunting to follow down
+        below = [k for k, e in enumerate(envs) if e < COLLAPSE_FRACTION * first]
+        if below:
+            collapse = speeds[below[0]]
+    return {"speeds": speeds, "envelope": envs, "collapse_speed": collapse,
+            "hunting_at_start": bool(first is not None and first > AMP_FLOOR)}
+
+
+def run_portrait(flat: dict, case: Case, speed: float, duration: float = 30.0,
+                 y0: float = 1e-3) -> dict:
+    """Trajectory for a phase portrait (y, y_dot, psi, psi_dot), seed Fig. 13."""
+    config = _config(flat, case, speed=speed)
+    rec, done, _ = _record(config, y0, duration)
+    rec = rec[:done]
+    return {"y": rec[:, 0], "vy": rec[:, 2], "yaw": rec[:, 1], "vyaw": rec[:, 3],
+            "delta": config.wheelset.delta}
+
+
+# ----- running many points -----
+
+def _call(task):
+    func, args = task
+    return func(*args)
+
+
+def run_tasks(tasks: Sequence[tuple[Callable, tuple]], jobs: int = 1,
+              scheduler: str | None = None, progress: Callable[[int], None] | None = None
+              ) -> list:
+    """Run ``(function, args)`` tasks serially, on ``jobs`` processes or on a Dask
+    scheduler; results in task order. ``progress(n)`` is called as tasks finish."""
+    results: list = [None] * len(tasks)
+    if scheduler:
+        from dask.distributed import Client, as_completed as dask_completed
+
+        client = Client(scheduler) if isinstance(scheduler, str) else scheduler
+        try:
+            futures = client.map(_call, list(tasks), pure=False)
+            index = {f.key: i for i, f in enumerate(futures)}
+            for future in dask_completed(futures):
+                results[index[future.key]] = future.result()
+                if progress:
+                    progress(1)
+        finally:
+            if isinstance(scheduler, str):
+                client.close()
+        return results
+    if jobs <= 1 or len(tasks) <= 1:
+        for i, task in enumerate(tasks):
+            results[i] = _call(task)
+            if progress:
+                progress(1)
+        return results
+    with ProcessPoolExecutor(max_workers=jobs, mp_context=get_context("fork")) as pool:
+        futures = {pool.submit(_call, task): i for i, task in enumerate(tasks)}
+        for future in as_completed(futures):
+            results[futures[future]] = future.result()
+            if progress:
+                progress(1)
+    return results
+
+
+@dataclass
+class CaseResult:
+    """Everything a sweep found for one case (JSON object of ``hunting sweep``)."""
+
+    case: Case
+    points: list[dict]
+    linear_critical_speed: float | None = None
+    hunting_frequency: float | None = None
+    sweep_onset_speed: float | None = None
+    nonlinear_critical_speed: float | None = None
+    nonlinear_critical_speed_ramp: float | None = None
+    flange_onset_speed: float | None = None
+    hopf_type: str | None = None
+    period_doubling_speed: float | None = None
+    ramp: dict = field(default_factory=dict)
+    refined: list[dict] = field(default_factory=list)  # extra points inside brackets
+
+    def as_json(self) -> dict:
+        """DESIGN.md section 6 keys (snake_case, unit suffix)."""
+        return {
+            "model": self.case.model, "contact": self.case.contact,
+            "axle_load_n": self.case.axle_load,
+            "linear_critical_speed_mps": _r(self.linear_critical_speed),
+            "nonlinear_critical_speed_mps": _r(self.nonlinear_critical_speed),
+            "nonlinear_critical_speed_ramp_mps": _r(self.nonlinear_critical_speed_ramp),
+            "sweep_onset_speed_mps": _r(self.sweep_onset_speed),
+            "flange_onset_speed_mps": _r(self.flange_onset_speed),
+            "hopf_type": self.hopf_type,
+            "period_doubling_speed_mps": _r(self.period_doubling_speed),
+            "points": self.points,
+        }
+
+
+def _r(value: float | None) -> float | None:
+    return None if value is None else round(float(value), 4)
+
+
+def _alive(point: dict) -> bool:
+    return bool(point["hunting"])
+
+
+def _first(points: Iterable[dict], predicate) -> float | None:
+    speeds = sorted(p["speed_mps"] for p in points if predicate(p))
+    return speeds[0] if speeds else None
+
+
+def _bracket(points: list[dict], branch: str | None, predicate) -> tuple[float, float] | None:
+    """Grid interval (last speed without, first speed with) the property, or None."""
+    chosen = sorted((p for p in points if branch is None or p["branch"] == branch),
+                    key=lambda p: p["speed_mps"])
+    speeds = sorted({p["speed_mps"] for p in chosen})
+    for lo, hi in zip(speeds, speeds[1:]):
+        has_hi = any(predicate(p) for p in chosen if p["speed_mps"] == hi)
+        has_lo = any(predicate(p) for p in chosen if p["speed_mps"] == lo)
+        if has_hi and not has_lo:
+            return lo, hi
+    return None
+
+
+def sweep(cases: Sequence[Case], speeds: Sequence[float], duration: float = 20.0,
+          config: Config | None = None, jobs: int = 1, scheduler: str | None = None,
+          progress: Callable[[int, int], None] | None = None, ramp: bool = True,
+          refine: bool = True) -> list[CaseResult]:
+    """Brute-force bifurcation sweep of every case over ``speeds``, both branches.
+
+    :param duration: simulated seconds per point (at least 3 x WINDOW)
+    :param progress: called as ``progress(done_increment, total_so_far)``
+    :param ramp: also run the one-run deceleration method per case
+    :param refine: refine the brute-force speeds inside their bracketing grid interval
+    """
+    flat = to_flat(config or Config())
+    speeds = [float(v) for v in speeds]
+    tasks = [(run_point, (flat, case, v, branch, duration))
+             for case in cases for v in speeds for branch in ("small", "large")]
+    total = [len(tasks)]
+
+    def tick(n):
+        if progress:
+            progress(n, total[0])
+
+    grid = run_tasks(tasks, jobs, scheduler, tick)
+    per_case = len(speeds) * 2
+    results = [CaseResult(case, grid[i * per_case:(i + 1) * per_case])
+               for i, case in enumerate(cases)]
+    # round 2: refinements inside the bracketing intervals, and the ramps (all in parallel)
+    extra: list[tuple[int, str, tuple]] = []
+    for i, res in enumerate(results):
+        lin = linear_critical_speed(_config(flat, res.case))
+        res.linear_critical_speed, res.hunting_frequency = lin.speed, lin.frequency
+        if refine:
+            for what, branch, pred in (("onset", "small", _alive),
+                                       ("nonlinear", "large", _alive),
+                                       ("flange", "large", lambda p: bool(p["flange_contact"]))):
+                bracket = _bracket(res.points, branch, pred)
+                if bracket:
+                    lo, hi = bracket
+                    for v in np.linspace(lo, hi, REFINE_POINTS + 2)[1:-1]:
+                        extra.append((i, what, (run_point, (flat, res.case, float(v), branch,
+                                                            duration))))
+        if ramp and speeds:
+            extra.append((i, "ramp", (run_ramp, (flat, res.case, max(speeds), min(speeds),
+                                                 lin.speed))))
+    total[0] += len(extra)
+    done = run_tasks([task for _, _, task in extra], jobs, scheduler, tick)
+    refined: dict[tuple[int, str], list[dict]] = {}
+    for (i, what, _), out in zip(extra, done):
+        if what == "ramp":
+            results[i].ramp = out
+        else:
+            refined.setdefault((i, what), []).append(out)
+    for i, res in enumerate(results):
+        _summarise(res, *(refined.get((i, what), []) for what in ("onset", "nonlinear",
+                                                                   "flange")))
+    return results
+
+
+def _summarise(res: CaseResult, fine_onset: list[dict], fine_nonlinear: list[dict],
+               fine_flange: list[dict]) -> None:
+    pts = res.points
+    res.sweep_onset_speed = _first([p for p in pts if p["branch"] == "small"] + fine_onset,
+                                   _alive)
+    res.nonlinear_critical_speed = _first(
+        [p for p in pts if p["branch"] == "large"] + fine_nonlinear, _alive)
+    small_onset = res.sweep_onset_speed
+    if small_onset is not None and (res.nonlinear_critical_speed is None
+                                    or small_onset < res.nonlinear_critical_speed):
+        # a small cycle born at a supercritical Hopf point persists there too
+        res.nonlinear_critical_speed = small_onset
+    res.flange_onset_speed = _first(pts + fine_flange, lambda p: bool(p["flange_contact"]))
+    res.refined = fine_onset + fine_nonlinear + fine_flange
+    res.nonlinear_critical_speed_ramp = res.ramp.get("collapse_speed") if res.ramp else None
+    if res.linear_critical_speed is not None and res.nonlinear_critical_speed is not None:
+        res.hopf_type = ("subcritical" if res.nonlinear_critical_speed
+                         < res.linear_critical_speed - HOPF_MARGIN else "supercritical")
+    res.period_doubling_speed = _first(
+        pts, lambda p: p["steady"] == "settled" and len(p["y_peaks_m"]) >= 2)
+
+
+def speed_grid(speed_min: float, speed_max: float, step: float) -> list[float]:
+    """Speeds from min to max inclusive in ``step`` [m/s], validated."""
+    for name, value in (("--speed-min", speed_min), ("--speed-max", speed_max),
+                        ("--speed-step", step)):
+        if not (math.isfinite(value) and value > 0):
+            raise ValueError(f"{name} must be a positive number, got {value!r}")
+    if speed_max < speed_min:
+        raise ValueError(f"--speed-max {speed_max:g} is below --speed-min {speed_min:g}")
+    n = int(math.floor((speed_max - speed_min) / step + 1e-9)) + 1
+    return [round(speed_min + k * step, 10) for k in range(n)]
