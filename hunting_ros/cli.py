@@ -9,7 +9,9 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
+from pathlib import Path
 from typing import Sequence
 
 from .model.params import CONTACTS, MODELS, ParameterError, check_axle_load, load_config
@@ -55,6 +57,156 @@ def _cmd_critical_speed(args: argparse.Namespace) -> int:
     return 0 if result.success else 1
 
 
+def _csv_list(kind, convert):
+    def parse(text: str):
+        try:
+            values = [convert(v.strip()) for v in text.split(",") if v.strip()]
+        except (ValueError, ParameterError) as exc:
+            raise argparse.ArgumentTypeError(f"invalid {kind} list {text!r}: {exc}") from None
+        if not values:
+            raise argparse.ArgumentTypeError(f"empty {kind} list")
+        return values
+    return parse
+
+
+def _choice(allowed):
+    def convert(value: str) -> str:
+        if value not in allowed:
+            raise ValueError(f"{value!r} is not one of {', '.join(allowed)}")
+        return value
+    return convert
+
+
+def _positive(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a number: {text!r}") from None
+    if not (value > 0 and value < float("inf")):
+        raise argparse.ArgumentTypeError(f"must be a positive number, got {text!r}")
+    return value
+
+
+def _jobs(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not an integer: {text!r}") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be at least 1, got {value}")
+    return value
+
+
+class _Progress:
+    """tqdm bar on stderr fed by the analysis' progress(done, total) callback."""
+
+    def __init__(self, desc: str, enabled: bool) -> None:
+        self.bar = None
+        self.desc = desc
+        self.enabled = enabled
+
+    def __call__(self, done: int, total: int) -> None:
+        if not self.enabled:
+            return
+        if self.bar is None:
+            from tqdm import tqdm
+            self.bar = tqdm(total=total, desc=self.desc, unit="run", file=sys.stderr)
+        if self.bar.total != total:
+            self.bar.total = total
+            self.bar.refresh()
+        self.bar.update(done)
+
+    def close(self) -> None:
+        if self.bar is not None:
+            self.bar.close()
+
+
+def _summary_line(r) -> str:
+    def f(v):
+        return "   -  " if v is None else f"{v:6.2f}"
+    return (f"{r.case.label:22} linear {f(r.linear_critical_speed)}  onset "
+            f"{f(r.sweep_onset_speed)}  nonlinear {f(r.nonlinear_critical_speed)} "
+            f"(ramp {f(r.nonlinear_critical_speed_ramp)})  flange {f(r.flange_onset_speed)}  "
+            f"{r.hopf_type or '-':12} period doubling {f(r.period_doubling_speed)} m/s")
+
+
+def _cmd_sweep(args: argparse.Namespace) -> int:
+    from .analysis.steady import WINDOW
+    from .analysis.sweep import Case, speed_grid, sweep
+    from .analysis.plots import bifurcation_figure
+
+    config = load_config(args.config)
+    if args.duration < 3 * WINDOW:
+        raise ParameterError(f"--duration must be at least {3 * WINDOW:g} s, "
+                             f"got {args.duration:g}")
+    try:
+        speeds = speed_grid(args.speed_min, args.speed_max, args.speed_step)
+    except ValueError as exc:
+        raise ParameterError(str(exc)) from None
+    cases = [Case(m, c, w) for m in args.model for c in args.contact for w in args.axle_loads]
+    bar = _Progress("sweep", not args.no_progress)
+    try:
+        results = sweep(cases, speeds, args.duration, config, args.jobs, args.scheduler,
+                        bar, ramp=not args.no_ramp)
+    finally:
+        bar.close()
+    for r in results:
+        print(_summary_line(r))
+    if args.json:
+        Path(args.json).write_text(json.dumps([r.as_json() for r in results], indent=1))
+    if args.csv:
+        _write_csv(args.csv, results)
+    if args.plot:
+        bifurcation_figure(results, args.plot, delta=config.wheelset.delta)
+    return 0
+
+
+def _write_csv(path: str, results) -> None:
+    import csv
+
+    with open(path, "w", newline="") as handle:
+        writer = csv.writer(handle)
+        writer.writerow(["model", "contact", "axle_load_n", "speed_mps", "branch",
+                         "max_abs_y_m", "max_abs_psi_rad", "frequency_hz", "flange_contact",
+                         "hunting", "steady", "y_peaks_m"])
+        for r in results:
+            for p in sorted(r.points + r.refined, key=lambda q: (q["speed_mps"], q["branch"])):
+                writer.writerow([r.case.model, r.case.contact, r.case.axle_load,
+                                 p["speed_mps"], p["branch"], p["max_abs_y_m"],
+                                 p["max_abs_psi_rad"], p["frequency_hz"], p["flange_contact"],
+                                 p["hunting"], p["steady"],
+                                 " ".join(f"{v:.6g}" for v in p["y_peaks_m"])])
+
+
+def _cmd_paper_figures(args: argparse.Namespace) -> int:
+    from .analysis.paper import paper_figures
+
+    config = load_config(args.config, time_step=args.time_step)
+    bar = _Progress("paper-figures", not args.no_progress)
+    try:
+        results = paper_figures(args.outdir, config, args.jobs, args.scheduler,
+                                args.duration, progress=bar)
+    finally:
+        bar.close()
+    for r in results:
+        print(_summary_line(r))
+    print(f"figures and tables in {args.outdir}")
+    return 0
+
+
+def _add_run_flags(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--duration", type=_positive, default=20.0, metavar="S",
+                        help="simulated seconds per point (default 20; unconverged runs are "
+                        "extended up to 4x)")
+    parser.add_argument("--jobs", type=_jobs, default=os.cpu_count() or 1, metavar="N",
+                        help="local worker processes (default: all cores)")
+    parser.add_argument("--scheduler", metavar="ADDRESS",
+                        help="run on a Dask distributed scheduler, e.g. tcp://host:8786")
+    parser.add_argument("--config", metavar="FILE", help="parameter file (default "
+                        "config/wheelset.yaml)")
+    parser.add_argument("--no-progress", action="store_true", help="no progress bar")
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The ``hunting`` argument parser with all subcommands."""
     parser = _Parser(prog="hunting", description="Railway wheelset hunting analysis "
@@ -76,6 +228,41 @@ def build_parser() -> argparse.ArgumentParser:
                       help="every model x contact x axle load 0, 18, 120 kN (the README "
                       "table); ignores --model, --contact, --axle-load")
     crit.set_defaults(func=_cmd_critical_speed)
+
+    sw = sub.add_parser(
+        "sweep", help="brute-force bifurcation diagrams and nonlinear critical speeds",
+        description="Simulate every model x contact x axle load at each speed from a small "
+        "and a large disturbance; report the steady amplitude, Poincare peaks, frequency and "
+        "flange contact per point, and the linear, nonlinear (brute force and one-run ramp) "
+        "and flange-onset critical speeds per case (docs/ANALYSIS.md).")
+    sw.add_argument("--model", type=_csv_list("model", _choice(MODELS)), default=["3dof"],
+                    help="comma list of 2dof, 3dof (default 3dof)")
+    sw.add_argument("--contact", type=_csv_list("contact", _choice(CONTACTS)),
+                    default=["dcc"], help="comma list of scc, dcc (default dcc)")
+    sw.add_argument("--axle-loads", type=_csv_list("axle load", lambda v: check_axle_load(
+        float(v))), default=[0.0], metavar="N,N", help="comma list of axle loads [N]")
+    sw.add_argument("--speed-min", type=_positive, default=10.0, help="[m/s] (default 10)")
+    sw.add_argument("--speed-max", type=_positive, default=60.0, help="[m/s] (default 60)")
+    sw.add_argument("--speed-step", type=_positive, default=1.0, help="[m/s] (default 1)")
+    _add_run_flags(sw)
+    sw.add_argument("--json", metavar="FILE", help="write all cases and points as JSON")
+    sw.add_argument("--csv", metavar="FILE", help="write one row per point as CSV")
+    sw.add_argument("--plot", metavar="FILE", help="write the bifurcation diagram as PNG")
+    sw.add_argument("--no-ramp", action="store_true",
+                    help="skip the one-run deceleration method")
+    sw.set_defaults(func=_cmd_sweep)
+
+    pf = sub.add_parser(
+        "paper-figures", help="regenerate seed Figs. 6-13 and a table of critical speeds",
+        description="One sweep of {2dof, 3dof} x {scc, dcc} x {0, 18, 120} kN over 10-60 m/s, "
+        "drawn as seed Figs. 6-12, phase portraits at 55 m/s (seed Fig. 13), and "
+        "critical_speeds.json / .md.")
+    pf.add_argument("outdir", help="folder for the PNG, JSON and Markdown files")
+    _add_run_flags(pf)
+    pf.add_argument("--time-step", type=_positive, default=0.001, metavar="S",
+                    help="integration step [s] (default 0.001; halving it moves the critical "
+                    "speeds by < 0.1 m/s, test_sweep.py)")
+    pf.set_defaults(func=_cmd_paper_figures)
     return parser
 
 
@@ -88,6 +275,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     except ParameterError as exc:
         print(f"hunting {args.command}: error: {exc}", file=sys.stderr)
         return 2
+    except OSError as exc:
+        print(f"hunting {args.command}: error: {exc}", file=sys.stderr)
+        return 1
 
 
 if __name__ == "__main__":

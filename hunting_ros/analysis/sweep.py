@@ -28,6 +28,7 @@ from ..model.integrate import initial_state, rk4_record
 from ..model.layout import N_OUT, N_STATE
 from ..model.params import Config, from_flat, to_flat
 from ..model.system import pack
+from ..model.linear import hunting_mode
 from .critical_speed import linear_critical_speed
 from .steady import (crossing_frequency, distinct, envelopes, poincare_peaks,
                      steady_state)
@@ -86,6 +87,7 @@ def run_point(flat: dict, case: Case, speed: float, branch: str, duration: float
     """
     config = _config(flat, case, speed=speed)
     point = {"speed_mps": float(speed), "branch": branch}
+    unstable = hunting_mode(config, speed).damping_rate > 0.0  # centred motion unstable
     chunks, state, y0 = [], None, BRANCH_Y0[branch]
     for _ in range(MAX_EXTENSIONS + 1):
         rec, done, state = _record(config, y0, duration, state=state)
@@ -96,18 +98,24 @@ def run_point(flat: dict, case: Case, speed: float, branch: str, duration: float
                     "hunting": False, "simulated_s": len(chunks) * duration}
         rec = np.concatenate(chunks)
         st = steady_state(rec[:, 0], SAMPLE_DT)
-        if st.converged or (st.status == "irregular" and len(chunks) >= 2):
+        to_rest = st.status == "decaying" and unstable  # impossible: it nears a cycle
+        if (st.converged and not to_rest) or (st.status == "irregular" and len(chunks) >= 2):
             break  # irregular (chaos, beating) once confirmed: more time will not settle it
     y, yaw, vy = rec[:, 0], rec[:, 1], rec[:, 2]
     part = slice(st.start, None)
     y_max = float(np.abs(y[part]).max())
-    scale = st.amplitude / y_max if y_max > 0 else 0.0
-    hunting = (st.amplitude > AMP_FLOOR and st.status in ("settled", "irregular")) \
+    amplitude = st.amplitude
+    hunting = (amplitude > AMP_FLOOR and st.status in ("settled", "irregular")) \
         or st.status == "growing"
+    if st.status == "decaying" and unstable:
+        # the centred motion is unstable here, so a decaying run cannot be going to rest:
+        # it approaches a limit cycle from above; its last envelope bounds that cycle
+        amplitude, hunting = st.last, st.last > AMP_FLOOR
+    scale = amplitude / y_max if y_max > 0 else 0.0
     tail = slice(max(st.start, len(y) - len(y) // 4), None)  # Poincare set: last quarter
     peaks = poincare_peaks(y[tail], vy[tail])
     return {**point,
-            "max_abs_y_m": st.amplitude,
+            "max_abs_y_m": amplitude,
             "max_abs_psi_rad": float(np.abs(yaw[part]).max() * scale),
             "y_peaks_m": distinct(peaks[peaks > AMP_FLOOR]) if hunting else [],
             "frequency_hz": crossing_frequency(y[part], vy[part], SAMPLE_DT),
@@ -318,7 +326,9 @@ def sweep(cases: Sequence[Case], speeds: Sequence[float], duration: float = 20.0
                     for v in np.linspace(lo, hi, REFINE_POINTS + 2)[1:-1]:
                         extra.append((i, what, (run_point, (flat, res.case, float(v), branch,
                                                             duration))))
-        if ramp and speeds:
+        top = [p for p in res.points if p["branch"] == "large"
+               and p["speed_mps"] == max(speeds)]
+        if ramp and speeds and top and top[0]["hunting"]:  # a cycle to follow down
             extra.append((i, "ramp", (run_ramp, (flat, res.case, max(speeds), min(speeds),
                                                  lin.speed))))
     total[0] += len(extra)

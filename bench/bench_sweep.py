@@ -1,0 +1,58 @@
+"""Benchmark of the sweep engine and of ``hunting paper-figures``.
+
+Prints wall time and simulated seconds per wall second of a 2DOF SCC sweep (51 speeds
+10-60 m/s, one load, one branch, 20 s simulated each, one process: the issue's yardstick),
+the median of ``--repeat`` runs, and the wall time of the full ``paper-figures`` run on all
+cores. Run: ``source .ci/env && python bench/bench_sweep.py [--repeat N] [--skip-paper]``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+
+from hunting_ros.analysis.sweep import Case, run_point, run_tasks, speed_grid
+from hunting_ros.model.params import Config, to_flat
+
+
+def one_branch_sweep() -> tuple[float, float]:
+    """(wall s, simulated s) of 51 points x 20 s, small branch only, serially."""
+    flat = to_flat(Config())
+    case = Case("2dof", "scc", 0.0)
+    tasks = [(run_point, (flat, case, v, "small", 20.0)) for v in speed_grid(10, 60, 1)]
+    start = time.perf_counter()
+    points = run_tasks(tasks, jobs=1)
+    return time.perf_counter() - start, sum(p["simulated_s"] for p in points)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeat", type=int, default=5)
+    parser.add_argument("--skip-paper", action="store_true")
+    args = parser.parse_args()
+    run_point(to_flat(Config()), Case("2dof", "scc", 0.0), 30.0, "small", 6.0)  # JIT warm-up
+    walls, rates = [], []
+    for _ in range(args.repeat):
+        wall, simulated = one_branch_sweep()
+        walls.append(wall)
+        rates.append(simulated / wall)
+    print(f"2dof scc sweep, 51 speeds x 20 s (extended runs included), 1 process: median wall "
+          f"{statistics.median(walls):.2f} s, median {statistics.median(rates):.0f} simulated "
+          f"s per wall s (runs: {', '.join(f'{r:.0f}' for r in rates)})")
+    if not args.skip_paper:
+        with tempfile.TemporaryDirectory() as out:
+            start = time.perf_counter()
+            subprocess.run([sys.executable, "-m", "hunting_ros.cli", "paper-figures", out,
+                            "--no-progress", "--jobs", str(os.cpu_count())], check=True,
+                           stdout=subprocess.DEVNULL)
+            print(f"paper-figures on {os.cpu_count()} cores: "
+                  f"{time.perf_counter() - start:.1f} s wall")
+
+
+if __name__ == "__main__":
+    main()

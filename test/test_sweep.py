@@ -1,0 +1,140 @@
+"""Sweeps against the linear analysis and against themselves (docs/ANALYSIS.md)."""
+
+import json
+
+import numpy as np
+import pytest
+
+from hunting_ros.analysis.critical_speed import linear_critical_speed
+from hunting_ros.analysis.sweep import Case, run_point, speed_grid, sweep
+from hunting_ros.cli import main
+from hunting_ros.model.params import Config, load_config, to_flat
+
+CASE = Case("2dof", "scc", 0.0)
+FLAT = to_flat(Config())
+POINT_KEYS = {"speed_mps", "branch", "max_abs_y_m", "max_abs_psi_rad", "y_peaks_m",
+              "frequency_hz", "flange_contact"}
+CASE_KEYS = {"model", "contact", "axle_load_n", "linear_critical_speed_mps",
+             "nonlinear_critical_speed_mps", "flange_onset_speed_mps", "hopf_type",
+             "period_doubling_speed_mps", "points"}
+
+
+@pytest.fixture(scope="module")
+def vh():
+    """Linear critical speed of the 2dof SCC case (46.26 m/s)."""
+    return linear_critical_speed(load_config(model="2dof", contact="scc")).speed
+
+
+@pytest.fixture(scope="module")
+def two_dof_sweep():
+    """2dof SCC, 0 kN, 42-52 m/s in 1 m/s, both branches, refinement and ramp."""
+    return sweep([CASE], speed_grid(42.0, 52.0, 1.0), 20.0, jobs=2)[0]
+
+
+def test_amplitude_zero_below_and_linear_growth_above(vh):
+    """Below V_H the steady amplitude is 0; above it grows from zero. With the quadratic
+    damper term (seed Eq. 20, C2 v|v|) the leading nonlinearity is quadratic, so the
+    amplitude grows linearly, A ~ (V - V_H) (not sqrt, MODEL.md): a straight line through
+    the converged cycles at V_H + 2..4 m/s meets zero within 0.3 m/s of V_H."""
+    for speed in (vh - 2.0, vh - 1.0):
+        for branch in ("small", "large"):
+            p = run_point(FLAT, CASE, speed, branch, 20.0)
+            assert p["max_abs_y_m"] == 0.0 and not p["hunting"], (speed, branch, p["steady"])
+    speeds = [vh + 2.0, vh + 3.0, vh + 4.0]
+    amps = [run_point(FLAT, CASE, v, "large", 60.0)["max_abs_y_m"] for v in speeds]
+    assert amps[0] < amps[1] < amps[2] < 0.00923
+    slope, intercept = np.polyfit(speeds, amps, 1)
+    assert -intercept / slope == pytest.approx(vh, abs=0.3)
+    assert np.polyfit(speeds, np.square(amps), 2)[0] > 0  # A^2 curves up: not sqrt-like
+
+
+def test_sweep_onset_matches_eigenvalue(two_dof_sweep, vh):
+    """The small-disturbance onset of the sweep is within 0.5 m/s of the eigenvalue V_H."""
+    assert two_dof_sweep.sweep_onset_speed == pytest.approx(vh, abs=0.5)
+
+
+def test_ramp_and_brute_force_agree(two_dof_sweep):
+    """Nonlinear critical speed: one-run ramp and brute force within 1 m/s."""
+    bf, ramp = two_dof_sweep.nonlinear_critical_speed, two_dof_sweep.nonlinear_critical_speed_ramp
+    assert bf is not None and ramp is not None
+    assert ramp == pytest.approx(bf, abs=1.0)
+
+
+def test_three_speeds_kept_apart(two_dof_sweep, vh):
+    """Linear, nonlinear and flange-onset speeds are reported separately; this Hopf point is
+    supercritical and the flange is reached only well above it."""
+    r = two_dof_sweep
+    assert r.linear_critical_speed == pytest.approx(vh)
+    assert r.hopf_type == "supercritical"
+    assert r.flange_onset_speed is not None and r.flange_onset_speed > vh + 2.0
+
+
+def test_json_has_the_documented_keys(two_dof_sweep):
+    """Case and point objects carry every key of the issue's JSON contract."""
+    data = json.loads(json.dumps(two_dof_sweep.as_json()))
+    assert CASE_KEYS <= set(data)
+    assert data["hopf_type"] in ("subcritical", "supercritical")
+    for point in data["points"]:
+        assert POINT_KEYS <= set(point)
+        assert point["branch"] in ("small", "large")
+
+
+def test_step_halving_moves_critical_speeds_little():
+    """Halving the integration step (1 ms -> 0.5 ms) and tightening the eigenvalue tolerance
+    move every critical speed by < 0.1 m/s."""
+    speeds = speed_grid(44.0, 52.0, 1.0)
+    coarse, fine = (sweep([CASE], speeds, 20.0, load_config(time_step=dt), jobs=2)[0]
+                    for dt in (1e-3, 5e-4))
+    for name in ("sweep_onset_speed", "nonlinear_critical_speed",
+                 "nonlinear_critical_speed_ramp", "flange_onset_speed"):
+        a, b = getattr(coarse, name), getattr(fine, name)
+        assert a is not None and b is not None, name
+        assert abs(a - b) < 0.1, (name, a, b)
+    config = load_config(model="2dof", contact="scc")
+    loose = linear_critical_speed(config, xtol=1e-3).speed
+    tight = linear_critical_speed(config, xtol=1e-7).speed
+    assert abs(loose - tight) < 0.01
+
+
+def test_dask_run_equals_local_run():
+    """The same sweep on a Dask LocalCluster gives identical results to the local run."""
+    distributed = pytest.importorskip("distributed")
+    speeds = [45.0, 48.0, 51.0]
+    local = sweep([CASE], speeds, 6.0, jobs=1, ramp=False, refine=False)[0]
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                  dashboard_address=None) as cluster:
+        remote = sweep([CASE], speeds, 6.0, scheduler=cluster.scheduler_address,
+                       ramp=False, refine=False)[0]
+    assert remote.as_json() == local.as_json()
+
+
+@pytest.mark.parametrize("argv", [
+    pytest.param(["sweep", "--model", "2dof,4dof"], id="model"),
+    pytest.param(["sweep", "--contact", "static"], id="contact"),
+    pytest.param(["sweep", "--axle-loads", "0,-5"], id="load"),
+    pytest.param(["sweep", "--speed-step", "-1"], id="step"),
+    pytest.param(["sweep", "--speed-min", "50", "--speed-max", "40"], id="range"),
+    pytest.param(["sweep", "--duration", "2"], id="duration"),
+    pytest.param(["sweep", "--jobs", "0"], id="jobs"),
+])
+def test_sweep_bad_arguments(argv, capsys):
+    """Bad sweep arguments: one error line naming the problem, exit status 2."""
+    with pytest.raises(SystemExit) as info:
+        raise SystemExit(main(argv))
+    assert info.value.code == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "error" in err[0]
+
+
+def test_sweep_cli_writes_json_csv_plot(tmp_path, capsys):
+    """`hunting sweep` writes the JSON, CSV and PNG it is asked for and prints a summary."""
+    out = tmp_path
+    assert main(["sweep", "--model", "2dof", "--contact", "scc", "--speed-min", "45",
+                 "--speed-max", "48", "--duration", "6", "--jobs", "1", "--no-progress",
+                 "--no-ramp", "--json", str(out / "s.json"), "--csv", str(out / "s.csv"),
+                 "--plot", str(out / "s.png")]) == 0
+    data = json.loads((out / "s.json").read_text())
+    assert len(data) == 1 and len(data[0]["points"]) == 8
+    assert (out / "s.csv").read_text().count("\n") >= 9
+    assert (out / "s.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert "linear" in capsys.readouterr().out
