@@ -57,3 +57,5 @@
     publish_clock: false     # publish sim time on /clock [-]
     derailment_limit: 0.03   # |y| beyond which the state leaves the model's validity [m]
     diagnostics_rate: 1.0    # /diagnostics rate, plus one message on every change [Hz]
+    record: false            # record every output and accepted command to an MCAP bag [-]
+    record_path: ""          # bag folder; empty = runs/sim_<UTC time> in the working dir [-]

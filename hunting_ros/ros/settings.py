@@ -25,6 +25,8 @@ class NodeSettings:
     publish_clock: bool = False  # publish sim time on /clock
     derailment_limit: float = 0.03  # |y| beyond which the state is invalid [m]
     diagnostics_rate: float = 1.0  # /diagnostics rate [Hz]
+    record: bool = False  # record every output and accepted command to an MCAP bag
+    record_path: str = ""  # bag folder; "" = runs/sim_<UTC time> in the working directory
 
     def __post_init__(self) -> None:
         for name, lo, hi in (("publish_rate", 0.1, 10000.0), ("derailment_limit", 0.0, 1.0),
@@ -34,6 +36,10 @@ class NodeSettings:
                     or not math.isfinite(value) or not lo < value <= hi:
                 raise ParameterError(f"`{name}` must be in ({lo:g}, {hi:g}], got {value!r}")
         check_real_time_factor(self.real_time_factor)
+        if not isinstance(self.record, bool):
+            raise ParameterError(f"`record` must be true or false, got {self.record!r}")
+        if not isinstance(self.record_path, str):
+            raise ParameterError(f"`record_path` must be a string, got {self.record_path!r}")
         if not isinstance(self.publish_clock, bool):
             raise ParameterError(f"`publish_clock` must be true or false, "
                                  f"got {self.publish_clock!r}")

@@ -10,6 +10,8 @@ stepper from a timer on the steady clock, converts results to messages. The phys
 from __future__ import annotations
 
 import dataclasses
+import datetime
+import json
 import signal
 import sys
 import threading
@@ -25,6 +27,7 @@ from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.serialization import serialize_message
 from rclpy.signals import SignalHandlerOptions
 from rosgraph_msgs.msg import Clock as ClockMsg
 from sensor_msgs.msg import JointState
@@ -38,6 +41,8 @@ from ..model.outputs import (COEFFICIENT_LABELS, JOINT_NAMES, coefficient_array,
                              joint_arrays)
 from ..model.params import (Config, ParameterError, check_axle_load, check_speed, from_flat,
                             parameter_descriptions, to_flat)
+from ..recording import RecordingError
+from ..recording.writer import BagWriter, qos_yaml
 from .settings import NodeSettings, check_real_time_factor
 
 RUNTIME_PARAMETERS = ("speed", "axle_load", "real_time_factor")  # settable while running
@@ -48,6 +53,16 @@ RELIABLE_10 = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE,
                          durability=DurabilityPolicy.VOLATILE)
 LATCHED_1 = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
                        durability=DurabilityPolicy.TRANSIENT_LOCAL)
+
+
+def _type_name(msg_type) -> str:
+    """'std_msgs/msg/Float64' of a generated message class."""
+    return f"{msg_type.__module__.split('.')[0]}/msg/{msg_type.__name__}"
+
+
+def _qos(profile: QoSProfile) -> str:
+    return qos_yaml(profile.reliability.name.lower(), profile.durability.name.lower(),
+                    profile.depth)
 
 
 def _stamp(ns: int) -> Time:
@@ -84,6 +99,10 @@ class SimNode(Node):
         self._flange = False
         self._last_level = None
         self._make_interfaces()
+        self._recorder: BagWriter | None = None
+        self._recorder_state = "off"
+        if self.settings.record:
+            self._open_recorder(values)
         self.add_on_set_parameters_callback(self._on_set_parameters)
         self._steady = Clock(clock_type=ClockType.STEADY_TIME)
         self._tick_period = min(1.0 / self.settings.publish_rate, 0.01)
@@ -134,8 +153,10 @@ class SimNode(Node):
             return SetParametersResult(successful=False, reason=str(exc))
         if "speed" in changes:
             self.stepper.p[P.SPEED] = changes["speed"]
+            self._record_command(self.sub_speed.topic_name, changes["speed"])
         if "axle_load" in changes:
             self.stepper.p[P.W_EXT] = changes["axle_load"]
+            self._record_command(self.sub_load.topic_name, changes["axle_load"])
         if "real_time_factor" in changes:
             self._rtf = changes["real_time_factor"]
             self._anchor()
@@ -159,10 +180,11 @@ class SimNode(Node):
         self.pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics", RELIABLE_10)
         self.pub_clock = (self.create_publisher(ClockMsg, "/clock", RELIABLE_10)
                           if self.settings.publish_clock else None)
-        self.create_subscription(Float64, "cmd/speed",
-                                 lambda msg: self._command("speed", msg.data), RELIABLE_10)
-        self.create_subscription(Float64, "cmd/axle_load",
-                                 lambda msg: self._command("axle_load", msg.data), RELIABLE_10)
+        self.sub_speed = self.create_subscription(
+            Float64, "cmd/speed", lambda msg: self._command("speed", msg.data), RELIABLE_10)
+        self.sub_load = self.create_subscription(
+            Float64, "cmd/axle_load", lambda msg: self._command("axle_load", msg.data),
+            RELIABLE_10)
         self.create_service(Trigger, "reset", self._on_reset)
         self._msg_state = JointState(name=list(JOINT_NAMES))
         self._msg_left = WrenchStamped()
@@ -173,6 +195,85 @@ class SimNode(Node):
         self._msg_coeff.layout.dim = [
             MultiArrayDimension(label="wheel_left_right", size=2, stride=8),
             MultiArrayDimension(label=",".join(COEFFICIENT_LABELS), size=4, stride=4)]
+
+    # ----- recording -----
+    def _open_recorder(self, values: dict) -> None:
+        path = self.settings.record_path or (
+            "runs/sim_" + datetime.datetime.now(datetime.timezone.utc).strftime("%Y%m%d_%H%M%S"))
+        meta = {"hunting_ros": {
+            "version": __version__,
+            "configuration": json.dumps(to_flat(self.config)),
+            "node_settings": json.dumps(dataclasses.asdict(self.settings)),
+            "start_parameters": json.dumps({k: v for k, v in values.items()}),
+            "initial_state": json.dumps(self.stepper.state.tolist()),
+            "started_utc": datetime.datetime.now(datetime.timezone.utc).isoformat()}}
+        try:
+            self._recorder = BagWriter(path, meta)
+            for pub in self._recorded_publishers():
+                self._recorder.add_topic(pub.topic_name, _type_name(pub.msg_type),
+                                         _qos(pub.qos_profile))
+            for sub in (self.sub_speed, self.sub_load):
+                self._recorder.add_topic(sub.topic_name, "std_msgs/msg/Float64",
+                                         _qos(RELIABLE_10))
+        except RecordingError as exc:
+            self._recorder_failed(exc)
+            return
+        self._recorder_state = f"recording to {path}"
+        self.get_logger().info(f"recording to {path}")
+
+    def _recorded_publishers(self):
+        pubs = [self.pub_y, self.pub_yaw, self.pub_state, self.pub_left, self.pub_right,
+                self.pub_coeff, self.pub_flange, self.pub_diag]
+        return pubs + ([self.pub_clock] if self.pub_clock is not None else [])
+
+    def _recorder_failed(self, exc: Exception) -> None:
+        self._recorder_state = f"failed: {exc}"
+        self.get_logger().error(f"RECORDING STOPPED: {exc}; the simulation goes on, the data "
+                                "written so far stays readable")
+        if self._recorder is not None:
+            self._recorder.abandon()
+        self._recorder = None
+        self._publish_diagnostics()
+
+    def _record(self, topic: str, data: bytes, stamp_ns: int) -> None:
+        if self._recorder is not None:
+            try:
+                self._recorder.write(topic, data, stamp_ns)
+            except RecordingError as exc:
+                self._recorder_failed(exc)
+
+    def _record_command(self, topic: str, value: float) -> None:
+        if self._recorder is not None:
+            self._record(topic, serialize_message(Float64(data=float(value))),
+                         self._steps * self._dt_ns)
+
+    def _emit(self, pub, msg, stamp_ns: int) -> None:
+        """Publish ``msg`` and record the very same CDR bytes (no DDS hop in between)."""
+        if self._recorder is None:
+            pub.publish(msg)
+            return
+        data = serialize_message(msg)
+        pub.publish(data)
+        self._record(pub.topic_name, data, stamp_ns)
+
+    def close_recorder(self) -> None:
+        """Finish the bag (summary, metadata.yaml); safe to call twice."""
+        if self._recorder is not None:
+            try:
+                self._recorder.close({"hunting_ros_end": {
+                    "sim_time_s": f"{self.sim_time:.9f}", "steps": str(self._steps),
+                    "rejected_commands": str(self._rejected)}})
+                self._recorder_state = f"closed: {self._recorder.count} messages"
+                self.get_logger().info(f"recording closed: {self._recorder.count} messages in "
+                                       f"{self._recorder.folder}")
+            except RecordingError as exc:
+                self._recorder_failed(exc)
+            self._recorder = None
+
+    def destroy_node(self):
+        """Close the recording, then the node."""
+        self.close_recorder()
+        return super().destroy_node()
 
     # ----- stepping -----
     def _anchor(self) -> None:
@@ -189,8 +290,7 @@ class SimNode(Node):
         self._ticks += 1
         if self._hold_reason:
             self._anchor()
-            return
-        if self._rtf > 0.0:
+        elif self._rtf > 0.0:
             target = self._anchor_steps + int((start - self._anchor_wall) * self._rtf / self.dt)
             if (target - self._steps) * self.dt > MAX_LAG * self._rtf:
                 self._lag_resets += 1
@@ -201,6 +301,11 @@ class SimNode(Node):
                 self._overruns += 1  # this tick's work outlasted its period
         else:
             self._advance(None, start + FAST_BUDGET)
+        if self._recorder is not None:
+            try:
+                self._recorder.maybe_flush()  # bounds what a SIGKILL can lose
+            except RecordingError as exc:
+                self._recorder_failed(exc)
 
     def _advance(self, target: int | None, deadline: float | None) -> None:
         spp = self._steps_per_publish
@@ -245,12 +350,13 @@ class SimNode(Node):
         if not status.valid:
             self._hold(status.reason)
             return
-        self.pub_y.publish(Float64(data=float(state[State.Y])))
-        self.pub_yaw.publish(Float64(data=float(state[State.YAW])))
+        ns = self._steps * self._dt_ns
+        self._emit(self.pub_y, Float64(data=float(state[State.Y])), ns)
+        self._emit(self.pub_yaw, Float64(data=float(state[State.YAW])), ns)
         msg = self._msg_state
         msg.header.stamp = stamp
         msg.position, msg.velocity, msg.effort = joint_arrays(st.p, state, st.work[0], out)
-        self.pub_state.publish(msg)
+        self._emit(self.pub_state, msg, ns)
         for pub, wrench, side in ((self.pub_left, self._msg_left, "L"),
                                   (self.pub_right, self._msg_right, "R")):
             wrench.header.stamp = stamp
@@ -258,18 +364,18 @@ class SimNode(Node):
             wrench.wrench.force.y = float(out[Out[f"FY_{side}"]])
             wrench.wrench.force.z = float(out[Out[f"N_{side}"]])
             wrench.wrench.torque.z = float(out[Out[f"MZ_{side}"]])
-            pub.publish(wrench)
+            self._emit(pub, wrench, ns)
         self._msg_coeff.data = coefficient_array(out)
-        self.pub_coeff.publish(self._msg_coeff)
+        self._emit(self.pub_coeff, self._msg_coeff, ns)
         if self.pub_clock is not None:
-            self.pub_clock.publish(ClockMsg(clock=stamp))
+            self._emit(self.pub_clock, ClockMsg(clock=stamp), ns)
         if status.flange_contact != self._flange:
             self._publish_flange(status.flange_contact)
             self._publish_diagnostics()
 
     def _publish_flange(self, contact: bool) -> None:
         self._flange = contact
-        self.pub_flange.publish(Bool(data=contact))
+        self._emit(self.pub_flange, Bool(data=contact), self._steps * self._dt_ns)
 
     def _publish_diagnostics(self) -> None:
         now = time.monotonic()
@@ -282,6 +388,9 @@ class SimNode(Node):
         if self._hold_reason:
             status.level, status.message = DiagnosticStatus.ERROR, \
                 f"simulation held: {self._hold_reason}"
+        elif self._recorder_state.startswith("failed"):
+            status.level, status.message = DiagnosticStatus.ERROR, \
+                f"recorder {self._recorder_state}"
         elif health_now is not None and health_now.flange_contact:
             status.level, status.message = DiagnosticStatus.WARN, \
                 f"flange contact, {health_now.flange_side} wheel"
@@ -300,7 +409,7 @@ class SimNode(Node):
             "ticks": str(self._ticks),
             "lag_resets": str(self._lag_resets),
             "rejected_commands": str(self._rejected),
-            "recorder": "off",
+            "recorder": self._recorder_state,
         }
         if health_now is not None:
             values.update({
@@ -311,7 +420,12 @@ class SimNode(Node):
         status.values = [KeyValue(key=k, value=v) for k, v in values.items()]
         msg = DiagnosticArray(status=[status])
         msg.header.stamp = _stamp(self._steps * self._dt_ns)
-        self.pub_diag.publish(msg)
+        self._emit(self.pub_diag, msg, self._steps * self._dt_ns)
+        if self._recorder is not None:
+            try:
+                self._recorder.maybe_flush()
+            except RecordingError as exc:
+                self._recorder_failed(exc)
 
     @property
     def counters(self) -> dict[str, int]:

@@ -1,0 +1,165 @@
+"""
+rosbag2-compatible MCAP bag writer for CDR bytes serialised by rclpy.
+
+A bag is a folder with ``metadata.yaml`` and ``<name>_0.mcap`` (profile ``ros2``,
+``ros2msg`` schemas with dependencies, ``cdr`` messages, ``offered_qos_profiles`` channel
+metadata, zstd chunks). Crash tolerance: the open chunk is finished and flushed to the
+file every ``flush_interval`` seconds of wall time (default 0.5 s), so after SIGKILL or
+power loss at most that window of messages is lost and ``reader.read_bag`` recovers the
+rest; ``close()`` (SIGINT/SIGTERM) writes the summary and the final metadata.yaml. Any
+OSError (a full disk) is raised at once as RecordingError; what was flushed stays readable.
+"""
+
+from __future__ import annotations
+
+import json
+import time
+from pathlib import Path
+
+import yaml
+from mcap.writer import CompressionType, Writer
+
+from . import RecordingError
+from .msgdefs import definition, type_hash
+
+FLUSH_INTERVAL = 0.5  # [s wall] longest stretch of data held in memory
+CHUNK_SIZE = 256 * 1024  # [bytes] uncompressed chunk size that also closes a chunk
+ROS_DISTRO = "jazzy"
+
+
+def qos_yaml(reliability: str, durability: str, depth: int) -> str:
+    """``offered_qos_profiles`` metadata string in the rosbag2 (Jazzy) YAML form."""
+    infinite = {"sec": 2147483647, "nsec": 4294967295}
+    profile = {"history": "keep_last", "depth": depth, "reliability": reliability,
+               "durability": durability, "deadline": infinite, "lifespan": infinite,
+               "liveliness": "automatic", "liveliness_lease_duration": infinite,
+               "avoid_ros_namespace_conventions": False}
+    return yaml.dump([profile], Dumper=_NoAliases, sort_keys=False)
+
+
+class _NoAliases(yaml.SafeDumper):
+    """YAML without &anchors (the QoS string is parsed by other tools too)."""
+
+    def ignore_aliases(self, data):  # noqa: D401
+        return True
+
+
+class BagWriter:
+    """Write one rosbag2 MCAP bag.
+
+    :param folder: bag folder to create (must not exist, or be empty)
+    :param metadata: MCAP metadata records to write first: name -> {key: str}
+    :param flush_interval: wall seconds between forced chunk flushes
+    """
+
+    def __init__(self, folder: str | Path, metadata: dict[str, dict[str, str]] | None = None,
+                 flush_interval: float = FLUSH_INTERVAL) -> None:
+        self.folder = Path(folder)
+        if self.folder.exists() and any(self.folder.iterdir()):
+            raise RecordingError(f"bag folder {self.folder} exists and is not empty")
+        try:
+            self.folder.mkdir(parents=True, exist_ok=True)
+            self.file_name = f"{self.folder.name}_0.mcap"
+            self._stream = open(self.folder / self.file_name, "wb")
+            self._writer = Writer(self._stream, chunk_size=CHUNK_SIZE,
+                                  compression=CompressionType.ZSTD)
+            self._writer.start(profile="ros2", library="hunting_ros")
+            for name, data in (metadata or {}).items():
+                self._writer.add_metadata(name, {k: str(v) for k, v in data.items()})
+        except OSError as exc:
+            raise RecordingError(f"cannot create bag {self.folder}: {exc}") from exc
+        self.flush_interval = flush_interval
+        self._last_flush = time.monotonic()
+        self._channels: dict[str, int] = {}
+        self._topics: dict[str, dict] = {}
+        self._first = self._last = None
+        self.count = 0
+        self.closed = False
+        self._write_metadata_yaml()
+
+    def add_topic(self, topic: str, type_name: str, qos: str) -> None:
+        """Register ``topic`` of ``type_name`` ('std_msgs/msg/Float64') with its QoS YAML."""
+        if topic in self._channels:
+            return
+        schema = self._writer.register_schema(type_name, "ros2msg",
+                                              definition(type_name).encode())
+        self._channels[topic] = self._writer.register_channel(
+            topic, "cdr", schema, {"offered_qos_profiles": qos})
+        self._topics[topic] = {"name": topic, "type": type_name, "serialization_format": "cdr",
+                               "offered_qos_profiles": qos,
+                               "type_description_hash": type_hash(type_name), "count": 0}
+
+    def write(self, topic: str, data: bytes, log_time_ns: int) -> None:
+        """Append one CDR message; flushes the chunk when ``flush_interval`` has passed."""
+        if self.closed:
+            raise RecordingError("bag is closed")
+        try:
+            self._writer.add_message(self._channels[topic], log_time_ns, data, log_time_ns,
+                                     self._topics[topic]["count"])
+            self._topics[topic]["count"] += 1
+            self.count += 1
+            self._first = log_time_ns if self._first is None else self._first
+            self._last = log_time_ns
+            now = time.monotonic()
+            if now - self._last_flush >= self.flush_interval:
+                self.flush()
+        except OSError as exc:
+            raise RecordingError(f"writing {self.folder / self.file_name} failed: {exc}") from exc
+
+    def maybe_flush(self) -> None:
+        """Flush if ``flush_interval`` has passed since the last flush (call it often)."""
+        if not self.closed and time.monotonic() - self._last_flush >= self.flush_interval:
+            self.flush()
+
+    def flush(self) -> None:
+        """Finish the open chunk and push it to the file."""
+        try:
+            self._writer.flush()
+        except OSError as exc:
+            raise RecordingError(f"writing {self.folder / self.file_name} failed: {exc}") from exc
+        self._last_flush = time.monotonic()
+
+    def close(self, extra_metadata: dict[str, dict[str, str]] | None = None) -> None:
+        """Write the summary, the ``rosbag2`` metadata record and metadata.yaml."""
+        if self.closed:
+            return
+        self.closed = True
+        try:
+            for name, data in (extra_metadata or {}).items():
+                self._writer.add_metadata(name, {k: str(v) for k, v in data.items()})
+            self._writer.add_metadata("rosbag2", {"serialized_metadata": self._metadata_text()})
+            self._writer.finish()
+            self._stream.close()
+            self._write_metadata_yaml()
+        except OSError as exc:
+            raise RecordingError(f"closing {self.folder} failed: {exc}") from exc
+
+    def abandon(self) -> None:
+        """Stop without writing more (after a write error); the file keeps what was flushed."""
+        self.closed = True
+        try:
+            self._stream.close()
+        except OSError:
+            pass
+
+    def _metadata_text(self) -> str:
+        first = self._first or 0
+        duration = (self._last or first) - first
+        topics = [{"topic_metadata": {k: v for k, v in t.items() if k != "count"},
+                   "message_count": t["count"]} for t in self._topics.values()]
+        info = {"rosbag2_bagfile_information": {
+            "version": 9, "storage_identifier": "mcap",
+            "duration": {"nanoseconds": duration},
+            "starting_time": {"nanoseconds_since_epoch": first},
+            "message_count": self.count, "topics_with_message_count": topics,
+            "compression_format": "", "compression_mode": "",
+            "relative_file_paths": [self.file_name],
+            "files": [{"path": self.file_name, "starting_time": {
+                "nanoseconds_since_epoch": first}, "duration": {"nanoseconds": duration},
+                "message_count": self.count}],
+            "custom_data": {"closed": json.dumps(self.closed)},
+            "ros_distro": ROS_DISTRO}}
+        return yaml.safe_dump(info, sort_keys=False)
+
+    def _write_metadata_yaml(self) -> None:
+        (self.folder / "metadata.yaml").write_text(self._metadata_text())
