@@ -194,6 +194,85 @@ def _cmd_paper_figures(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_info(args: argparse.Namespace) -> int:
+    from .recording import RecordingError
+    from .recording.reader import info
+
+    try:
+        data = info(args.run)
+    except RecordingError as exc:
+        print(f"hunting info: error: {exc}", file=sys.stderr)
+        return 1
+    if args.json:
+        print(json.dumps({k: data[k] for k in ("message_count", "duration_s", "topics",
+                                                "complete", "lost")} | {
+            "configuration": data["configuration"]}))
+        return 0
+    print(f"{args.run}: {data['message_count']} messages over {data['duration_s']:.3f} s, "
+          f"{'complete' if data['complete'] else 'INCOMPLETE'}")
+    for name, topic in sorted(data["topics"].items()):
+        print(f"  {name:32} {topic['type']:40} {topic['count']:8d}")
+    conf = data["configuration"]
+    if conf.get("configuration"):
+        cfg = json.loads(conf["configuration"])
+        print(f"  configuration: {cfg.get('model')} {cfg.get('contact')}, V = "
+              f"{cfg.get('speed')} m/s, W_ext = {cfg.get('axle_load')} N, time step "
+              f"{cfg.get('time_step')} s (hunting_ros {conf.get('version', '?')})")
+    for line in data["lost"]:
+        print(f"  lost: {line}")
+    return 0
+
+
+def _cmd_resim(args: argparse.Namespace) -> int:
+    from .recording import RecordingError
+    from .recording.runs import load_run, resimulate
+
+    try:
+        run = load_run(args.run)
+    except RecordingError as exc:
+        print(f"hunting resim: error: {exc}", file=sys.stderr)
+        return 1
+    result = resimulate(run)
+    result["commands"] = len(run.commands)
+    if args.json:
+        print(json.dumps(result))
+    else:
+        print(f"re-simulated {result['samples']} samples with {result['commands']} commands: "
+              f"largest deviation |y| {result['max_abs_y_deviation_m']:.3g} m, |psi| "
+              f"{result['max_abs_yaw_deviation_rad']:.3g} rad")
+    return 0
+
+
+def _cmd_analyze(args: argparse.Namespace) -> int:
+    from .analysis.critical_speed import linear_critical_speed
+    from .analysis.recorded import analyze_ramp, ramp_figure
+    from .recording import RecordingError
+    from .recording.runs import load_run
+
+    try:
+        run = load_run(args.run)
+    except RecordingError as exc:
+        print(f"hunting analyze: error: {exc}", file=sys.stderr)
+        return 1
+    results = analyze_ramp(run.t, run.position[:, 1], run.velocity[:, 1], run.speed,
+                           run.axle_load, run.config.wheelset.delta)
+    opt = run.config.options
+    out = []
+    for res in results:
+        linear = linear_critical_speed(run.config, res.axle_load).speed
+        out.append(res.as_json(opt.model, opt.contact, linear))
+        print(f"{opt.model} {opt.contact} {res.axle_load / 1000:g} kN: linear "
+              f"{linear if linear is None else round(linear, 2)} m/s, nonlinear (down) "
+              f"{res.nonlinear_critical_speed} m/s, onset (up) {res.onset_speed_up} m/s")
+    for line in run.lost:
+        print(f"  lost: {line}")
+    if args.json:
+        Path(args.json).write_text(json.dumps(out, indent=1))
+    if args.plot:
+        ramp_figure(results, run.t, run.position[:, 1], run.velocity[:, 1], args.plot)
+    return 0
+
+
 def _add_run_flags(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--duration", type=_positive, default=20.0, metavar="S",
                         help="simulated seconds per point (default 20; unconverged runs are "
@@ -263,6 +342,31 @@ def build_parser() -> argparse.ArgumentParser:
                     help="integration step [s] (default 0.001; halving it moves the critical "
                     "speeds by < 0.1 m/s, test_sweep.py)")
     pf.set_defaults(func=_cmd_paper_figures)
+
+    inf = sub.add_parser("info", help="topics, counts, duration, configuration and damage "
+                         "of a recording", description="Read a recording (bag folder or "
+                         ".mcap) with the crash-tolerant reader; report what it holds and "
+                         "what was lost.")
+    inf.add_argument("run", help="bag folder or .mcap file")
+    inf.add_argument("--json", action="store_true", help="print one JSON object")
+    inf.set_defaults(func=_cmd_info)
+
+    rs = sub.add_parser("resim", help="re-simulate a recording and compare",
+                        description="Re-run the stored configuration with the recorded "
+                        "commands and print the largest deviation from the recorded states.")
+    rs.add_argument("run", help="bag folder or .mcap file")
+    rs.add_argument("--json", action="store_true", help="print one JSON object")
+    rs.set_defaults(func=_cmd_resim)
+
+    an = sub.add_parser("analyze", help="bifurcation diagram and critical speeds of a ramp "
+                        "recording", description="From a recording in which the speed was "
+                        "ramped (up and down, at one or several loads): amplitude and "
+                        "frequency against speed in both directions, the nonlinear critical "
+                        "speed read on the way down, and the whole run's phase portrait.")
+    an.add_argument("run", help="bag folder or .mcap file")
+    an.add_argument("--json", metavar="FILE", help="write the analysis as JSON")
+    an.add_argument("--plot", metavar="FILE", help="write the figure as PNG")
+    an.set_defaults(func=_cmd_analyze)
     return parser
 
 

@@ -23,8 +23,11 @@ def launch(tmp_path, command, *ros_args):
     out = open(tmp_path / "stdout.txt", "w")
     err = open(tmp_path / "stderr.txt", "w")
     args = list(command) + (["--ros-args", *ros_args] if ros_args else [])
+    env = dict(os.environ)
+    if command is MODULE:
+        env["PYTHONPATH"] = str(ROOT)  # the tree under test, not an older installed copy
     return subprocess.Popen(args, stdout=out, stderr=err, stdin=subprocess.DEVNULL,
-                            cwd=tmp_path, env=dict(os.environ))
+                            cwd=tmp_path, env=env)
 
 
 MODULE = [sys.executable, "-m", "hunting_ros.ros.sim_node"]
