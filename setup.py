@@ -16,7 +16,7 @@ setup(
         ("share/" + package_name + "/config", glob("config/*.yaml")),
         # ros2 run looks in lib/<package>; colcon puts the console scripts there through
         # setup.cfg, a pip install needs this wrapper (it finds the venv's python)
-        ("lib/" + package_name, ["resource/sim_node"]),
+        ("lib/" + package_name, ["resource/sim_node", "resource/replay_node"]),
     ],
     install_requires=["setuptools"],
     zip_safe=True,
@@ -28,6 +28,8 @@ setup(
         "console_scripts": [
             "hunting = hunting_ros.cli:main",
             "sim_node = hunting_ros.ros.sim_node:main",
+            "replay_node = hunting_ros.ros.replay_node:main",
+            "hunting_demo = hunting_ros.ros.demo:main",
         ],
     },
 )

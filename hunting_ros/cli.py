@@ -273,6 +273,22 @@ def _cmd_analyze(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_replay(args: argparse.Namespace) -> int:
+    try:
+        from .ros.replay_node import main as replay_main
+    except ImportError as exc:
+        print(f"hunting replay: error: needs rclpy (the ROS 2 wheels or a ROS install): {exc}",
+              file=sys.stderr)
+        return 1
+    ros_args = ["replay_node", "--ros-args", "-p", f"bag:={args.run}", "-p",
+                f"rate:={float(args.rate)}", "-p", f"loop:={str(args.loop).lower()}", "-p",
+                f"start_offset:={float(args.start_offset)}", "-p",
+                f"publish_clock:={str(args.clock).lower()}"]
+    if args.topics:
+        ros_args += ["-p", f"topics:={args.topics}"]
+    return replay_main(ros_args)
+
+
 def _add_run_flags(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--duration", type=_positive, default=20.0, metavar="S",
                         help="simulated seconds per point (default 20; unconverged runs are "
@@ -367,6 +383,18 @@ def build_parser() -> argparse.ArgumentParser:
     an.add_argument("--json", metavar="FILE", help="write the analysis as JSON")
     an.add_argument("--plot", metavar="FILE", help="write the figure as PNG")
     an.set_defaults(func=_cmd_analyze)
+
+    rp = sub.add_parser("replay", help="republish a recording on ROS 2 (needs rclpy)",
+                        description="Start replay_node on a recording: original timing and "
+                        "QoS, payload bytes unchanged.")
+    rp.add_argument("run", help="bag folder or .mcap file")
+    rp.add_argument("--rate", type=_positive, default=1.0, help="speed factor (default 1)")
+    rp.add_argument("--loop", action="store_true", help="start again at the end")
+    rp.add_argument("--start-offset", type=float, default=0.0, metavar="S",
+                    help="skip the first S seconds")
+    rp.add_argument("--topics", default="", help="comma list of topics (default all)")
+    rp.add_argument("--clock", action="store_true", help="publish /clock")
+    rp.set_defaults(func=_cmd_replay)
     return parser
 
 

@@ -434,8 +434,8 @@ class SimNode(Node):
                 "lag_resets": self._lag_resets, "steps": self._steps}
 
 
-def spin_until_signal(node: Node) -> None:
-    """Spin ``node`` until SIGINT or SIGTERM.
+def spin_until_signal(node: Node, until: threading.Event | None = None) -> None:
+    """Spin ``node`` until SIGINT or SIGTERM, or until the ``until`` event is set.
 
     rclpy's own handlers shut the context down from another thread, which races with the
     executor's next wait set ("the given context is not valid", ros2/rclpy#398); here the
@@ -446,7 +446,7 @@ def spin_until_signal(node: Node) -> None:
         signal.signal(sig, lambda *_: stop.set())
     executor = SingleThreadedExecutor(context=node.context)
     executor.add_node(node)
-    while not stop.is_set() and node.context.ok():
+    while not stop.is_set() and node.context.ok() and not (until and until.is_set()):
         executor.spin_once(timeout_sec=0.05)
     executor.remove_node(node)
 

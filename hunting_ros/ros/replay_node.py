@@ -1,0 +1,166 @@
+"""
+replay_node: republishes a recording with its original timing (DESIGN.md section 5).
+
+Payload bytes go out unchanged (raw CDR), each topic with its recorded QoS. Parameters:
+``bag`` (folder or .mcap), ``rate`` (1.0 = recorded timing), ``loop``, ``start_offset`` [s
+into the recording], ``topics`` (comma list; empty = all), ``publish_clock`` (recorded
+log time on /clock). A thread paces the messages on the steady clock; the executor keeps
+serving parameter and discovery traffic.
+"""
+
+from __future__ import annotations
+
+import importlib
+import sys
+import threading
+import time
+
+import rclpy
+import yaml
+from rcl_interfaces.msg import ParameterDescriptor
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.signals import SignalHandlerOptions
+from rosgraph_msgs.msg import Clock as ClockMsg
+from builtin_interfaces.msg import Time
+
+from ..recording import RecordingError
+from ..recording.reader import read_bag
+from .sim_node import spin_until_signal
+
+
+def message_class(type_name: str):
+    """The generated class of 'pkg/msg/Type'."""
+    pkg, kind, name = type_name.split("/")
+    try:
+        return getattr(importlib.import_module(f"{pkg}.{kind}"), name)
+    except (ImportError, AttributeError) as exc:
+        raise RecordingError(f"message type {type_name} is not installed: {exc}") from exc
+
+
+def qos_from_metadata(text: str | None) -> QoSProfile:
+    """QoS of the recorded ``offered_qos_profiles`` (reliable, volatile, 10 if absent)."""
+    profile = QoSProfile(depth=10)
+    try:
+        offered = yaml.safe_load(text)[0] if text else {}
+    except (yaml.YAMLError, IndexError, TypeError, KeyError):
+        offered = {}
+    profile.depth = int(offered.get("depth", 10) or 10)
+    profile.reliability = (ReliabilityPolicy.BEST_EFFORT if offered.get("reliability")
+                           == "best_effort" else ReliabilityPolicy.RELIABLE)
+    profile.durability = (DurabilityPolicy.TRANSIENT_LOCAL if offered.get("durability")
+                          == "transient_local" else DurabilityPolicy.VOLATILE)
+    return profile
+
+
+class ReplayNode(Node):
+    """Republish a recording; ``**kwargs`` go to ``Node``."""
+
+    def __init__(self, **kwargs) -> None:
+        super().__init__("replay_node", **kwargs)
+        describe = {
+            "bag": "recording to replay: bag folder or .mcap file",
+            "rate": "playback speed factor, 1.0 = recorded timing [-]",
+            "loop": "start again at the end [-]",
+            "start_offset": "skip this much of the recording [s]",
+            "topics": "comma-separated topics to replay; empty = all",
+            "publish_clock": "publish the recorded log time on /clock [-]",
+        }
+        defaults = {"bag": "", "rate": 1.0, "loop": False, "start_offset": 0.0, "topics": "",
+                    "publish_clock": False}
+        for name, default in defaults.items():
+            self.declare_parameter(name, default, ParameterDescriptor(
+                description=describe[name], read_only=True))
+        get = lambda name: self.get_parameter(name).value  # noqa: E731
+        self.rate = float(get("rate"))
+        if not (self.rate > 0.0 and self.rate < 1e6):
+            raise RecordingError(f"`rate` must be positive, got {self.rate!r}")
+        if not get("bag"):
+            raise RecordingError("parameter `bag` (the recording to replay) is not set")
+        rec = read_bag(get("bag"))
+        for line in rec.lost:
+            self.get_logger().warning(f"recording damage: {line}")
+        wanted = {t.strip() for t in get("topics").split(",") if t.strip()}
+        self.clock_pub = (self.create_publisher(ClockMsg, "/clock", 10)
+                          if get("publish_clock") else None)
+        self.pubs = {}
+        for cid, channel in rec.channels.items():
+            if (wanted and channel.topic not in wanted) or (
+                    self.clock_pub is not None and channel.topic == "/clock"):
+                continue
+            schema = rec.schemas.get(channel.schema_id)
+            if schema is None:
+                continue
+            try:
+                cls = message_class(schema.name)
+            except RecordingError as exc:
+                self.get_logger().warning(f"skipping {channel.topic}: {exc}")
+                continue
+            self.pubs[cid] = self.create_publisher(
+                cls, channel.topic, qos_from_metadata(channel.metadata.get(
+                    "offered_qos_profiles")))
+        self.messages = [m for m in rec.messages if m.channel_id in self.pubs]
+        if not self.messages:
+            raise RecordingError(f"nothing to replay in {get('bag')} (topics {wanted or 'all'})")
+        first = self.messages[0].log_time + int(float(get("start_offset")) * 1e9)
+        self.messages = [m for m in self.messages if m.log_time >= first]
+        self.loop = bool(get("loop"))
+        self.finished = threading.Event()
+        self.published = 0
+        self._stop = threading.Event()
+        self._thread = threading.Thread(target=self._play, daemon=True)
+        self.get_logger().info(f"replaying {len(self.messages)} messages on {len(self.pubs)} "
+                               f"topics at rate {self.rate:g}")
+        self._thread.start()
+
+    def _play(self) -> None:
+        while not self._stop.is_set():
+            t0_log = self.messages[0].log_time
+            t0_wall = time.monotonic()
+            for msg in self.messages:
+                due = t0_wall + (msg.log_time - t0_log) * 1e-9 / self.rate
+                while True:
+                    wait = due - time.monotonic()
+                    if wait <= 0 or self._stop.is_set():
+                        break
+                    time.sleep(min(wait, 0.05) if wait > 0.002 else wait * 0.5)
+                if self._stop.is_set():
+                    return
+                self.pubs[msg.channel_id].publish(msg.data)
+                if self.clock_pub is not None:
+                    self.clock_pub.publish(ClockMsg(clock=Time(
+                        sec=msg.log_time // 1_000_000_000, nanosec=msg.log_time % 1_000_000_000)))
+                self.published += 1
+            if not self.loop:
+                break
+        self.finished.set()
+        self.get_logger().info(f"replay finished: {self.published} messages")
+
+    def destroy_node(self):
+        """Stop the playback thread, then the node."""
+        self._stop.set()
+        self._thread.join(timeout=2.0)
+        return super().destroy_node()
+
+
+def main(args=None) -> int:
+    """Entry point of ``ros2 run hunting_ros replay_node``; exits when the replay ends
+    (unless ``loop``) or on SIGINT/SIGTERM."""
+    rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
+    node = None
+    status = 0
+    try:
+        node = ReplayNode()
+        spin_until_signal(node, until=node.finished)
+    except RecordingError as exc:
+        print(f"replay_node: error: {exc}", file=sys.stderr)
+        status = 2
+    finally:
+        if node is not None:
+            node.destroy_node()
+        rclpy.try_shutdown()
+    return status
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,98 @@
+"""replay_node: payload bytes unchanged, timing preserved, selection, loop, errors."""
+
+import os
+import signal
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+from rclpy.parameter import Parameter
+from std_msgs.msg import Float64
+
+from hunting_ros.recording.reader import read_bag
+from hunting_ros.ros.replay_node import ReplayNode
+from hunting_ros.ros.sim_node import RELIABLE_10, SimNode
+from rosutil import make_executor, overrides, ros_context, spin_until
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+@pytest.fixture(scope="module")
+def real_time_bag(tmp_path_factory):
+    """3 s of a real-time run at 100 Hz (10 ms between messages)."""
+    path = tmp_path_factory.mktemp("rt") / "bag"
+    with ros_context() as ctx:
+        node = SimNode(context=ctx, parameter_overrides=overrides(
+            record=True, record_path=str(path), speed=55.0))
+        ex = make_executor(ctx, node)
+        spin_until(ex, lambda: node.sim_time > 3.0, 20.0)
+        node.destroy_node()
+    return path
+
+
+def _recorded(bag, topic):
+    rec = read_bag(bag)
+    return [m for m in rec.messages if rec.topic_of(m) == topic]
+
+
+def test_replay_bytes_identical_and_timing_kept(real_time_bag, tmp_path):
+    """A replay process at rate 1: every payload byte-identical to the file, in order, and
+    the inter-message intervals within 2 ms of the recorded ones at the 99th percentile."""
+    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    with ros_context() as ctx:
+        from rclpy.node import Node
+        probe = Node("probe", context=ctx)
+        got = []
+        import time
+        probe.create_subscription(Float64, "/lateral_displacement",
+                                  lambda raw: got.append((raw, time.monotonic())),
+                                  RELIABLE_10, raw=True)
+        ex = make_executor(ctx, probe)
+        proc = subprocess.Popen(
+            [sys.executable, "-m", "hunting_ros.ros.replay_node", "--ros-args", "-p",
+             f"bag:={real_time_bag}", "-p", "topics:=/lateral_displacement"],
+            env=env, stdout=subprocess.DEVNULL, stderr=open(tmp_path / "err.txt", "w"))
+        recorded = _recorded(real_time_bag, "/lateral_displacement")
+        done = spin_until(ex, lambda: proc.poll() is not None, 60.0)
+        spin_until(ex, lambda: False, 0.3)  # the last messages in flight
+        status = proc.wait(timeout=30)
+    assert done and status == 0, (tmp_path / "err.txt").read_text()
+    assert len(got) > 0.8 * len(recorded)  # discovery takes the first few
+    # a late-joining subscriber may miss the very first messages: align on the tail
+    assert [g[0] for g in got] == [m.data for m in recorded][-len(got):]
+    sent = np.diff([m.log_time * 1e-9 for m in recorded][-len(got):])
+    received = np.diff([g[1] for g in got])
+    assert np.percentile(np.abs(received - sent), 99) < 0.002
+
+
+def test_selection_rate_loop_and_offset(real_time_bag):
+    """topics selects, start_offset skips, rate 4 plays four times faster, loop repeats."""
+    with ros_context() as ctx:
+        node = ReplayNode(context=ctx, parameter_overrides=[
+            Parameter("bag", value=str(real_time_bag)),
+            Parameter("topics", value="/yaw_angle"), Parameter("rate", value=4.0),
+            Parameter("start_offset", value=2.0), Parameter("loop", value=True)])
+        n_sel = len(node.messages)
+        total = len(_recorded(real_time_bag, "/yaw_angle"))
+        assert {node.pubs[m.channel_id].topic_name for m in node.messages} == {"/yaw_angle"}
+        assert 0.25 * total < n_sel < 0.45 * total
+        ex = make_executor(ctx, node)
+        import time
+        t0 = time.monotonic()
+        assert spin_until(ex, lambda: node.published >= 2 * n_sel, 10.0)  # looped
+        assert time.monotonic() - t0 < 2 * (1.0 / 4.0) + 1.0
+        node.destroy_node()
+
+
+def test_replay_errors(tmp_path):
+    """No bag, a missing bag and a bad rate: one error line, exit 2."""
+    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    for args in ([], ["-p", f"bag:={tmp_path}/nothing"], ["-p", "bag:=x", "-p", "rate:=-1.0"]):
+        proc = subprocess.run([sys.executable, "-m", "hunting_ros.ros.replay_node",
+                               "--ros-args", *args], env=env, capture_output=True, text=True,
+                              timeout=60)
+        assert proc.returncode == 2, proc.stderr
+        assert proc.stderr.strip().startswith("replay_node: error:")
+        assert "Traceback" not in proc.stderr
