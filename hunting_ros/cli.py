@@ -15,6 +15,7 @@ from pathlib import Path
 from typing import Sequence
 
 from .model.params import CONTACTS, MODELS, ParameterError, check_axle_load, load_config
+from .recording import RecordingError
 
 
 class _Parser(argparse.ArgumentParser):
@@ -195,14 +196,9 @@ def _cmd_paper_figures(args: argparse.Namespace) -> int:
 
 
 def _cmd_info(args: argparse.Namespace) -> int:
-    from .recording import RecordingError
     from .recording.reader import info
 
-    try:
-        data = info(args.run)
-    except RecordingError as exc:
-        print(f"hunting info: error: {exc}", file=sys.stderr)
-        return 1
+    data = info(args.run)
     if args.json:
         print(json.dumps({k: data[k] for k in ("message_count", "duration_s", "topics",
                                                 "complete", "lost")} | {
@@ -224,14 +220,9 @@ def _cmd_info(args: argparse.Namespace) -> int:
 
 
 def _cmd_resim(args: argparse.Namespace) -> int:
-    from .recording import RecordingError
     from .recording.runs import load_run, resimulate
 
-    try:
-        run = load_run(args.run)
-    except RecordingError as exc:
-        print(f"hunting resim: error: {exc}", file=sys.stderr)
-        return 1
+    run = load_run(args.run)
     result = resimulate(run)
     result["commands"] = len(run.commands)
     if args.json:
@@ -246,14 +237,9 @@ def _cmd_resim(args: argparse.Namespace) -> int:
 def _cmd_analyze(args: argparse.Namespace) -> int:
     from .analysis.critical_speed import linear_critical_speed
     from .analysis.recorded import analyze_ramp, ramp_figure
-    from .recording import RecordingError
     from .recording.runs import load_run
 
-    try:
-        run = load_run(args.run)
-    except RecordingError as exc:
-        print(f"hunting analyze: error: {exc}", file=sys.stderr)
-        return 1
+    run = load_run(args.run)
     results = analyze_ramp(run.t, run.position[:, 1], run.velocity[:, 1], run.speed,
                            run.axle_load, run.config.wheelset.delta)
     opt = run.config.options
@@ -407,7 +393,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     except ParameterError as exc:
         print(f"hunting {args.command}: error: {exc}", file=sys.stderr)
         return 2
-    except OSError as exc:
+    except (RecordingError, OSError) as exc:  # unreadable recording or output path
         print(f"hunting {args.command}: error: {exc}", file=sys.stderr)
         return 1
 

@@ -1,7 +1,6 @@
 """replay_node: payload bytes unchanged, timing preserved, selection, loop, errors."""
 
 import os
-import signal
 import subprocess
 import sys
 from pathlib import Path

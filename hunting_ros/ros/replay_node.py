@@ -15,18 +15,16 @@ import sys
 import threading
 import time
 
-import rclpy
 import yaml
 from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
-from rclpy.signals import SignalHandlerOptions
 from rosgraph_msgs.msg import Clock as ClockMsg
 from builtin_interfaces.msg import Time
 
 from ..recording import RecordingError
 from ..recording.reader import read_bag
-from .sim_node import spin_until_signal
+from .runner import run_node
 
 
 def message_class(type_name: str):
@@ -146,20 +144,7 @@ class ReplayNode(Node):
 def main(args=None) -> int:
     """Entry point of ``ros2 run hunting_ros replay_node``; exits when the replay ends
     (unless ``loop``) or on SIGINT/SIGTERM."""
-    rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
-    node = None
-    status = 0
-    try:
-        node = ReplayNode()
-        spin_until_signal(node, until=node.finished)
-    except RecordingError as exc:
-        print(f"replay_node: error: {exc}", file=sys.stderr)
-        status = 2
-    finally:
-        if node is not None:
-            node.destroy_node()
-        rclpy.try_shutdown()
-    return status
+    return run_node(ReplayNode, "replay_node", args)
 
 
 if __name__ == "__main__":

@@ -12,23 +12,18 @@ from __future__ import annotations
 import dataclasses
 import datetime
 import json
-import signal
 import sys
-import threading
 import time
 
-import rclpy
 from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import WrenchStamped
 from rcl_interfaces.msg import ParameterDescriptor, SetParametersResult
 from rclpy.clock import Clock, ClockType
-from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.serialization import serialize_message
-from rclpy.signals import SignalHandlerOptions
 from rosgraph_msgs.msg import Clock as ClockMsg
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Bool, Float64, Float64MultiArray, MultiArrayDimension
@@ -43,6 +38,7 @@ from ..model.params import (Config, ParameterError, check_axle_load, check_speed
                             parameter_descriptions, to_flat)
 from ..recording import RecordingError
 from ..recording.writer import BagWriter, qos_yaml
+from .runner import run_node
 from .settings import NodeSettings, check_real_time_factor
 
 RUNTIME_PARAMETERS = ("speed", "axle_load", "real_time_factor")  # settable while running
@@ -434,41 +430,9 @@ class SimNode(Node):
                 "lag_resets": self._lag_resets, "steps": self._steps}
 
 
-def spin_until_signal(node: Node, until: threading.Event | None = None) -> None:
-    """Spin ``node`` until SIGINT or SIGTERM, or until the ``until`` event is set.
-
-    rclpy's own handlers shut the context down from another thread, which races with the
-    executor's next wait set ("the given context is not valid", ros2/rclpy#398); here the
-    signal only sets a flag and the loop ends between callbacks, so shutdown is orderly.
-    """
-    stop = threading.Event()
-    for sig in (signal.SIGINT, signal.SIGTERM):
-        signal.signal(sig, lambda *_: stop.set())
-    executor = SingleThreadedExecutor(context=node.context)
-    executor.add_node(node)
-    while not stop.is_set() and node.context.ok() and not (until and until.is_set()):
-        executor.spin_once(timeout_sec=0.05)
-    executor.remove_node(node)
-
-
 def main(args=None) -> int:
     """Entry point of ``ros2 run hunting_ros sim_node`` (Jazzy form)."""
-    rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
-    node = None
-    status = 0
-    try:
-        node = SimNode()
-        spin_until_signal(node)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    except ParameterError as exc:
-        print(f"sim_node: error: {exc}", file=sys.stderr)
-        status = 2
-    finally:
-        if node is not None:
-            node.destroy_node()
-        rclpy.try_shutdown()
-    return status
+    return run_node(SimNode, "sim_node", args)
 
 
 if __name__ == "__main__":

@@ -1,0 +1,55 @@
+"""Running a node as an executable: rclpy init, spin until a signal, orderly shutdown."""
+
+from __future__ import annotations
+
+import signal
+import sys
+import threading
+from typing import Callable
+
+import rclpy
+from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.node import Node
+from rclpy.signals import SignalHandlerOptions
+
+from ..model.params import ParameterError
+from ..recording import RecordingError
+
+
+def spin_until_signal(node: Node, until: threading.Event | None = None) -> None:
+    """Spin ``node`` until SIGINT or SIGTERM, or until the ``until`` event is set.
+
+    rclpy's own handlers shut the context down from another thread, which races with the
+    executor's next wait set ("the given context is not valid", ros2/rclpy#398); here the
+    signal only sets a flag and the loop ends between callbacks, so shutdown is orderly.
+    """
+    stop = threading.Event()
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(sig, lambda *_: stop.set())
+    executor = SingleThreadedExecutor(context=node.context)
+    executor.add_node(node)
+    while not stop.is_set() and node.context.ok() and not (until and until.is_set()):
+        executor.spin_once(timeout_sec=0.05)
+    executor.remove_node(node)
+
+
+def run_node(make_node: Callable[[], Node], name: str, args=None) -> int:
+    """Jazzy-form main: init, build, spin until a signal (or the node's ``finished``
+    event), close the node (and so its recorder), shut down. A bad parameter or an
+    unreadable recording at start: one error line, status 2."""
+    rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
+    node = None
+    status = 0
+    try:
+        node = make_node()
+        spin_until_signal(node, until=getattr(node, "finished", None))
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    except (ParameterError, RecordingError) as exc:
+        print(f"{name}: error: {exc}", file=sys.stderr)
+        status = 2
+    finally:
+        if node is not None:
+            node.destroy_node()
+        rclpy.try_shutdown()
+    return status
