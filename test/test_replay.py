@@ -45,9 +45,12 @@ def test_replay_bytes_identical_and_timing_kept(real_time_bag, tmp_path):
         probe = Node("probe", context=ctx)
         got = []
         import time
-        probe.create_subscription(Float64, "/lateral_displacement",
-                                  lambda raw: got.append((raw, time.monotonic())),
-                                  RELIABLE_10, raw=True)
+        # the DDS source timestamp is the replay's own send time: the pacing is judged
+        # without the scheduling noise of this (busy) test process
+        probe.create_subscription(
+            Float64, "/lateral_displacement",
+            lambda raw, info: got.append((raw, info["source_timestamp"] * 1e-9)),
+            RELIABLE_10, raw=True)
         ex = make_executor(ctx, probe)
         proc = subprocess.Popen(
             [sys.executable, "-m", "hunting_ros.ros.replay_node", "--ros-args", "-p",
@@ -63,7 +66,9 @@ def test_replay_bytes_identical_and_timing_kept(real_time_bag, tmp_path):
     assert [g[0] for g in got] == [m.data for m in recorded][-len(got):]
     sent = np.diff([m.log_time * 1e-9 for m in recorded][-len(got):])
     received = np.diff([g[1] for g in got])
-    assert np.percentile(np.abs(received - sent), 99) < 0.002
+    p99 = np.percentile(np.abs(received - sent), 99)
+    print(f"replay interval error p99 {p99 * 1e3:.3f} ms over {len(received)} intervals")
+    assert p99 < 0.002
 
 
 def test_selection_rate_loop_and_offset(real_time_bag):

@@ -106,6 +106,9 @@ class ReplayNode(Node):
         self.finished = threading.Event()
         self.published = 0
         self._stop = threading.Event()
+        # the pacing thread must get the GIL back within ~0.5 ms of its due time, not the
+        # default 5 ms switch interval
+        sys.setswitchinterval(min(sys.getswitchinterval(), 0.0005))
         self._thread = threading.Thread(target=self._play, daemon=True)
         self.get_logger().info(f"replaying {len(self.messages)} messages on {len(self.pubs)} "
                                f"topics at rate {self.rate:g}")
@@ -121,7 +124,9 @@ class ReplayNode(Node):
                     wait = due - time.monotonic()
                     if wait <= 0 or self._stop.is_set():
                         break
-                    time.sleep(min(wait, 0.05) if wait > 0.002 else wait * 0.5)
+                    if wait > 0.001:
+                        time.sleep(min(wait - 0.0005, 0.05))
+                    # else spin: the last half millisecond is not left to the OS timer
                 if self._stop.is_set():
                     return
                 self.pubs[msg.channel_id].publish(msg.data)
