@@ -48,10 +48,26 @@ def run(model: str, contact: str, rate: float, factor: float, seconds: float) ->
                 "lag_resets": c1["lag_resets"] - c0["lag_resets"]}
 
 
+def drift(seconds: float) -> float:
+    """sim time minus wall time after ``seconds`` of wall time at factor 1 [s]."""
+    with ros_context() as ctx:
+        node = SimNode(context=ctx)
+        ex = make_executor(ctx, node)
+        t0 = node._anchor_wall  # the node's own time origin
+        spin_until(ex, lambda: time.monotonic() - t0 >= seconds, seconds + 5.0)
+        return node.sim_time - (time.monotonic() - t0)
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[1])
     parser.add_argument("--seconds", type=float, default=10.0, help="wall time per run")
+    parser.add_argument("--drift", type=float, default=60.0,
+                        help="wall seconds of the drift run at factor 1 (0: skip)")
     args = parser.parse_args()
+    if args.drift > 0:
+        print(f"drift: sim time after {args.drift:g} s of wall time at factor 1 (3dof-dcc, "
+              f"100 Hz): {drift(args.drift):+.4f} s from wall time (target within 0.010)",
+              flush=True)
     print(f"sim_node benchmark, {args.seconds:g} s wall per run, time_step 0.5 ms")
     print(f"{'case':10} {'publish':>8} {'target':>7} {'achieved':>9} {'overruns':>9} "
           f"{'lag resets':>10}")

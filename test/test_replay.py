@@ -100,3 +100,20 @@ def test_replay_errors(tmp_path):
         assert proc.returncode == 2, proc.stderr
         assert proc.stderr.strip().startswith("replay_node: error:")
         assert "Traceback" not in proc.stderr
+
+
+def test_replay_of_hostile_files(real_time_bag, tmp_path):
+    """replay_node on a non-MCAP file: one error line, exit 2; on a truncated bag: it
+    replays what survived, warns about the damage, exits 0; never a traceback."""
+    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    junk = tmp_path / "junk.mcap"
+    junk.write_bytes(b"not a bag\n" * 50)
+    cut = tmp_path / "cut.mcap"
+    data = next(real_time_bag.glob("*.mcap")).read_bytes()
+    cut.write_bytes(data[:len(data) * 2 // 3])
+    for path, status, text in ((junk, 2, "not an MCAP file"), (cut, 0, "recording damage")):
+        proc = subprocess.run([sys.executable, "-m", "hunting_ros.ros.replay_node",
+                               "--ros-args", "-p", f"bag:={path}", "-p", "rate:=50.0"],
+                              env=env, capture_output=True, text=True, timeout=60)
+        assert proc.returncode == status, proc.stderr
+        assert text in proc.stderr and "Traceback" not in proc.stderr

@@ -239,3 +239,22 @@ def test_real_time_factor_one_holds_over_ten_seconds():
         factor = (sim.sim_time - s0) / (time.monotonic() - t0)
         assert factor >= 0.98, factor
         assert factor <= 1.01, factor
+
+
+def test_clock_published_when_asked():
+    """publish_clock: /clock carries the sim time of the outputs; off by default."""
+    from rosgraph_msgs.msg import Clock
+
+    with ros_context() as ctx:
+        sim = SimNode(context=ctx, parameter_overrides=overrides(publish_clock=True))
+        probe = Probe(ctx, {"/clock": (Clock, RELIABLE_10),
+                            "wheelset_state": (JointState, RELIABLE_10)})
+        ex = make_executor(ctx, sim, probe.node)
+        assert spin_until(ex, lambda: len(probe.msgs["/clock"]) > 20, 10.0)
+        clocks = [m.clock.sec + 1e-9 * m.clock.nanosec for m, _ in probe.msgs["/clock"]]
+        assert np.all(np.diff(clocks) > 0)
+        states = {_stamp(m) for m, _ in probe.msgs["wheelset_state"]}
+        assert len(states & set(clocks)) > 10
+    with ros_context() as ctx:
+        sim = SimNode(context=ctx)
+        assert sim.pub_clock is None
