@@ -44,7 +44,6 @@ def test_replay_bytes_identical_and_timing_kept(real_time_bag, tmp_path):
         from rclpy.node import Node
         probe = Node("probe", context=ctx)
         got = []
-        import time
         # the DDS source timestamp is the replay's own send time: the pacing is judged
         # without the scheduling noise of this (busy) test process
         probe.create_subscription(

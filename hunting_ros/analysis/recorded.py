@@ -16,7 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .steady import crossing_frequency, poincare_peaks  # noqa: F401  (peaks for plots)
+from .steady import crossing_frequency
 from .sweep import COLLAPSE_FRACTION
 
 WINDOW = 1.0  # [s]

@@ -9,14 +9,13 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import re
+import sys
 from dataclasses import dataclass, field, fields
 from pathlib import Path
 from typing import Any, Mapping
 
 import yaml
-
-import re
-import sys
 
 _SOURCE_CONFIG = Path(__file__).resolve().parents[2] / "config" / "wheelset.yaml"
 
@@ -272,11 +271,10 @@ def _coerce(name: str, value: Any, default: Any) -> Any:
     return value
 
 
-def from_flat(values: Mapping[str, Any], *, ignore_unknown: bool = False) -> Config:
+def from_flat(values: Mapping[str, Any]) -> Config:
     """Build a validated :class:`Config` from flat parameter names.
 
     :param values: parameter name -> value, as in ``config/*.yaml``
-    :param ignore_unknown: skip names that are not model parameters (node-only settings)
     :raises ParameterError: unknown name, wrong type or out-of-range value
     """
     per_section: dict[str, dict[str, Any]] = {s: {} for s in _SECTIONS}
@@ -284,8 +282,6 @@ def from_flat(values: Mapping[str, Any], *, ignore_unknown: bool = False) -> Con
     for name, value in values.items():
         section = FIELD_SECTION.get(name)
         if section is None:
-            if ignore_unknown:
-                continue
             raise ParameterError(f"unknown parameter `{name}`")
         per_section[section][name] = _coerce(name, value, getattr(reference[section], name))
     try:
