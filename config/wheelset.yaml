@@ -59,3 +59,5 @@
     diagnostics_rate: 1.0    # /diagnostics rate, plus one message on every change [Hz]
     record: false            # record every output and accepted command to an MCAP bag [-]
     record_path: ""          # bag folder; empty = runs/sim_<UTC time> in the working dir [-]
+    record_split_size: 0.0   # start a new .mcap file of the bag after this much [MB]; 0 = never
+    record_split_duration: 0.0   # start a new .mcap file after this much sim time [s]; 0 = never

@@ -260,3 +260,26 @@ def test_unknown_schema_is_reported(tmp_path, capsys):
     assert status == 0 and json.loads(out.out)["topics"]["/bar"]["count"] == 10
     status, out = _cli_ok(["analyze", str(path)], capsys)
     assert status == 1 and "not a sim_node recording" in out.err
+
+
+def test_split_by_duration_and_size(tmp_path):
+    """record_split_duration / record_split_size start new files; each file stands alone
+    (rosbags reads the whole bag, the project's reader merges it with nothing lost)."""
+    from rosbags.highlevel import AnyReader
+
+    for name, value, min_files in (("record_split_duration", 2.0, 3),
+                                   ("record_split_size", 0.2, 2)):
+        path = tmp_path / name
+        with ros_context() as ctx:
+            node = SimNode(context=ctx, parameter_overrides=overrides(
+                record=True, record_path=str(path), real_time_factor=0.0, **{name: value}))
+            ex = make_executor(ctx, node)
+            spin_until(ex, lambda: node.sim_time > 7.0, 20.0)
+            node.destroy_node()
+        files = sorted(path.glob("*.mcap"))
+        assert len(files) >= min_files, name
+        data = info(path)
+        assert data["complete"] and data["lost"] == []
+        with AnyReader([path]) as reader:
+            assert sum(1 for _ in reader.messages()) == data["message_count"]
+        assert resimulate(load_run(path))["max_abs_y_deviation_m"] == 0.0

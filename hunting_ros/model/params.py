@@ -317,6 +317,7 @@ def read_parameter_file(path: str | Path) -> dict[str, Any]:
 # model; the model ignores them, anything else unknown is an error (typos are not lost).
 NODE_SETTINGS = frozenset({
     "publish_rate", "real_time_factor", "publish_clock", "record", "record_path",
+    "record_split_size", "record_split_duration",
     "use_sim_time", "derailment_limit", "diagnostics_rate",
 })
 

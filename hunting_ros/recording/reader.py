@@ -234,7 +234,10 @@ def mcap_files(run: str | Path) -> list[Path]:
     """The ``.mcap`` files of a bag folder (in metadata order) or a single file."""
     run = Path(run)
     if run.is_dir():
-        files = sorted(run.glob("*.mcap"))
+        def order(path: Path):  # name_0, name_1, ..., name_10 in split order
+            stem, _, index = path.stem.rpartition("_")
+            return (stem, int(index)) if index.isdigit() else (path.stem, -1)
+        files = sorted(run.glob("*.mcap"), key=order)
         if not files:
             raise RecordingError(f"{run} holds no .mcap file")
         return files

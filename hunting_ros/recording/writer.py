@@ -45,63 +45,108 @@ class _NoAliases(yaml.SafeDumper):
 
 
 class BagWriter:
-    """Write one rosbag2 MCAP bag.
+    """Write one rosbag2 MCAP bag, optionally split into several files.
 
     :param folder: bag folder to create (must not exist, or be empty)
-    :param metadata: MCAP metadata records to write first: name -> {key: str}
+    :param metadata: MCAP metadata records written at the start of every file
     :param flush_interval: wall seconds between forced chunk flushes
+    :param split_size: start a new file once the current one holds this many bytes (0: never)
+    :param split_duration: start a new file once the current one spans this many seconds of
+        log time (0: never); every file repeats the schemas, channels and metadata, so each
+        stands alone
     """
 
     def __init__(self, folder: str | Path, metadata: dict[str, dict[str, str]] | None = None,
-                 flush_interval: float = FLUSH_INTERVAL) -> None:
+                 flush_interval: float = FLUSH_INTERVAL, split_size: int = 0,
+                 split_duration: float = 0.0) -> None:
         self.folder = Path(folder)
         if self.folder.exists() and any(self.folder.iterdir()):
             raise RecordingError(f"bag folder {self.folder} exists and is not empty")
         try:
             self.folder.mkdir(parents=True, exist_ok=True)
-            self.file_name = f"{self.folder.name}_0.mcap"
-            self._stream = open(self.folder / self.file_name, "wb")
-            self._writer = Writer(self._stream, chunk_size=CHUNK_SIZE,
-                                  compression=CompressionType.ZSTD)
-            self._writer.start(profile="ros2", library="hunting_ros")
-            for name, data in (metadata or {}).items():
-                self._writer.add_metadata(name, {k: str(v) for k, v in data.items()})
         except OSError as exc:
             raise RecordingError(f"cannot create bag {self.folder}: {exc}") from exc
+        self._metadata = {name: {k: str(v) for k, v in data.items()}
+                          for name, data in (metadata or {}).items()}
         self.flush_interval = flush_interval
-        self._last_flush = time.monotonic()
-        self._channels: dict[str, int] = {}
+        self.split_size = int(split_size)
+        self.split_duration_ns = int(split_duration * 1e9)
         self._topics: dict[str, dict] = {}
+        self.files: list[dict] = []
         self._first = self._last = None
         self.count = 0
         self.closed = False
+        self._open_file()
         self._write_metadata_yaml()
+
+    @property
+    def file_name(self) -> str:
+        """Name of the file being written."""
+        return self.files[-1]["path"]
+
+    def _open_file(self) -> None:
+        name = f"{self.folder.name}_{len(self.files)}.mcap"
+        try:
+            self._stream = open(self.folder / name, "wb")
+            self._writer = Writer(self._stream, chunk_size=CHUNK_SIZE,
+                                  compression=CompressionType.ZSTD)
+            self._writer.start(profile="ros2", library="hunting_ros")
+            for record, data in self._metadata.items():
+                self._writer.add_metadata(record, data)
+        except OSError as exc:
+            raise RecordingError(f"cannot create {self.folder / name}: {exc}") from exc
+        self.files.append({"path": name, "first": None, "last": None, "count": 0})
+        self._channels: dict[str, int] = {}
+        for topic in self._topics:
+            self._register(topic)
+        self._last_flush = time.monotonic()
+
+    def _register(self, topic: str) -> None:
+        entry = self._topics[topic]
+        schema = self._writer.register_schema(entry["type"], "ros2msg",
+                                              definition(entry["type"]).encode())
+        self._channels[topic] = self._writer.register_channel(
+            topic, "cdr", schema, {"offered_qos_profiles": entry["offered_qos_profiles"]})
 
     def add_topic(self, topic: str, type_name: str, qos: str) -> None:
         """Register ``topic`` of ``type_name`` ('std_msgs/msg/Float64') with its QoS YAML."""
-        if topic in self._channels:
+        if topic in self._topics:
             return
-        schema = self._writer.register_schema(type_name, "ros2msg",
-                                              definition(type_name).encode())
-        self._channels[topic] = self._writer.register_channel(
-            topic, "cdr", schema, {"offered_qos_profiles": qos})
         self._topics[topic] = {"name": topic, "type": type_name, "serialization_format": "cdr",
                                "offered_qos_profiles": qos,
                                "type_description_hash": type_hash(type_name), "count": 0}
+        self._register(topic)
+
+    def _due_split(self, log_time_ns: int) -> bool:
+        current = self.files[-1]
+        if not current["count"]:
+            return False
+        if self.split_size and self._stream.tell() >= self.split_size:
+            return True
+        return bool(self.split_duration_ns
+                    and log_time_ns - current["first"] >= self.split_duration_ns)
 
     def write(self, topic: str, data: bytes, log_time_ns: int) -> None:
         """Append one CDR message; flushes the chunk when ``flush_interval`` has passed."""
         if self.closed:
             raise RecordingError("bag is closed")
         try:
+            if self._due_split(log_time_ns):
+                self._finish_file()
+                self._open_file()
+                self._write_metadata_yaml()
+            entry = self._topics[topic]
             self._writer.add_message(self._channels[topic], log_time_ns, data, log_time_ns,
-                                     self._topics[topic]["count"])
-            self._topics[topic]["count"] += 1
+                                     entry["count"])
+            entry["count"] += 1
             self.count += 1
+            current = self.files[-1]
+            current["count"] += 1
+            current["first"] = log_time_ns if current["first"] is None else current["first"]
+            current["last"] = log_time_ns
             self._first = log_time_ns if self._first is None else self._first
             self._last = log_time_ns
-            now = time.monotonic()
-            if now - self._last_flush >= self.flush_interval:
+            if time.monotonic() - self._last_flush >= self.flush_interval:
                 self.flush()
         except OSError as exc:
             raise RecordingError(f"writing {self.folder / self.file_name} failed: {exc}") from exc
@@ -119,17 +164,20 @@ class BagWriter:
             raise RecordingError(f"writing {self.folder / self.file_name} failed: {exc}") from exc
         self._last_flush = time.monotonic()
 
+    def _finish_file(self, extra: dict[str, dict[str, str]] | None = None) -> None:
+        for name, data in (extra or {}).items():
+            self._writer.add_metadata(name, {k: str(v) for k, v in data.items()})
+        self._writer.add_metadata("rosbag2", {"serialized_metadata": self._metadata_text()})
+        self._writer.finish()
+        self._stream.close()
+
     def close(self, extra_metadata: dict[str, dict[str, str]] | None = None) -> None:
         """Write the summary, the ``rosbag2`` metadata record and metadata.yaml."""
         if self.closed:
             return
         self.closed = True
         try:
-            for name, data in (extra_metadata or {}).items():
-                self._writer.add_metadata(name, {k: str(v) for k, v in data.items()})
-            self._writer.add_metadata("rosbag2", {"serialized_metadata": self._metadata_text()})
-            self._writer.finish()
-            self._stream.close()
+            self._finish_file(extra_metadata)
             self._write_metadata_yaml()
         except OSError as exc:
             raise RecordingError(f"closing {self.folder} failed: {exc}") from exc
@@ -153,10 +201,11 @@ class BagWriter:
             "starting_time": {"nanoseconds_since_epoch": first},
             "message_count": self.count, "topics_with_message_count": topics,
             "compression_format": "", "compression_mode": "",
-            "relative_file_paths": [self.file_name],
-            "files": [{"path": self.file_name, "starting_time": {
-                "nanoseconds_since_epoch": first}, "duration": {"nanoseconds": duration},
-                "message_count": self.count}],
+            "relative_file_paths": [f["path"] for f in self.files],
+            "files": [{"path": f["path"], "starting_time": {
+                "nanoseconds_since_epoch": f["first"] or 0}, "duration": {
+                "nanoseconds": (f["last"] or 0) - (f["first"] or 0)},
+                "message_count": f["count"]} for f in self.files],
             "custom_data": {"closed": json.dumps(self.closed)},
             "ros_distro": ROS_DISTRO}}
         return yaml.safe_dump(info, sort_keys=False)

@@ -27,6 +27,8 @@ class NodeSettings:
     diagnostics_rate: float = 1.0  # /diagnostics rate [Hz]
     record: bool = False  # record every output and accepted command to an MCAP bag
     record_path: str = ""  # bag folder; "" = runs/sim_<UTC time> in the working directory
+    record_split_size: float = 0.0  # start a new bag file after this many MB (0: never)
+    record_split_duration: float = 0.0  # start a new bag file after this many sim s (0: never)
 
     def __post_init__(self) -> None:
         for name, lo, hi in (("publish_rate", 0.1, 10000.0), ("derailment_limit", 0.0, 1.0),
@@ -38,6 +40,11 @@ class NodeSettings:
         check_real_time_factor(self.real_time_factor)
         if not isinstance(self.record, bool):
             raise ParameterError(f"`record` must be true or false, got {self.record!r}")
+        for name in ("record_split_size", "record_split_duration"):
+            value = getattr(self, name)
+            if isinstance(value, bool) or not isinstance(value, (int, float)) \
+                    or not math.isfinite(value) or value < 0:
+                raise ParameterError(f"`{name}` must be a non-negative number, got {value!r}")
         if not isinstance(self.record_path, str):
             raise ParameterError(f"`record_path` must be a string, got {self.record_path!r}")
         if not isinstance(self.publish_clock, bool):

@@ -204,7 +204,9 @@ class SimNode(Node):
             "initial_state": json.dumps(self.stepper.state.tolist()),
             "started_utc": datetime.datetime.now(datetime.timezone.utc).isoformat()}}
         try:
-            self._recorder = BagWriter(path, meta)
+            self._recorder = BagWriter(
+                path, meta, split_size=int(self.settings.record_split_size * 1e6),
+                split_duration=self.settings.record_split_duration)
             for pub in self._recorded_publishers():
                 self._recorder.add_topic(pub.topic_name, _type_name(pub.msg_type),
                                          _qos(pub.qos_profile))
