@@ -76,9 +76,11 @@ def deriv2(s, p, ds, out):
     kphi = p[P.KPHI]
     weight = m * p[P.G_ACC] + p[P.W_EXT]
     normal = 0.5 * weight / math.cos(p[P.DELTA0])  # seed Eq. 13 with z_ddot = 0, no roll
-    shape = contact_shape(p, yaw)
-    wheel_coefficients(p, normal, shape, out, 0)
-    wheel_coefficients(p, normal, shape, out, 1)
+    wheel_coefficients(p, normal, contact_shape(p, yaw), out, 0)
+    for k in range(4):  # equal loads and one yaw angle: the right wheel is the left one
+        out[Out.F11_R + k] = out[Out.F11_L + k]
+    out[Out.A_AX_R] = out[Out.A_AX_L]
+    out[Out.B_AX_R] = out[Out.B_AX_L]
     f11, f12, f22, f33 = out[Out.F11_L], out[Out.F12_L], out[Out.F22_L], out[Out.F33_L]
     spin = p[P.SW_SPIN]
     # lateral creepage, seed Eq. 27 linearised; roll rate from seed Eq. 22 when switched on

@@ -42,11 +42,11 @@ def stiffness_bound(p, out):
 
 
 @njit(cache=True)
-def rk4_advance(s, p, dt, n_steps, work, out):
-    """Advance ``s`` in place by ``n_steps`` outer steps of ``dt``.
+def rk4_steps(s, p, dt, n_steps, work, out):
+    """Advance ``s`` in place by ``n_steps`` outer steps of ``dt``; ``out`` is left with
+    the last stage's outputs (see :func:`rk4_advance` for those of the final state).
 
     :param work: (5, N_STATE) scratch array
-    :param out: outputs of the final state on return
     :returns: (steps done, substeps done); fewer steps than asked if the state went
         non-finite (the state is then left at the last finite value)
     """
@@ -80,13 +80,20 @@ def rk4_advance(s, p, dt, n_steps, work, out):
                 if not math.isfinite(tmp[i]):
                     finite = False
             if not finite:
-                deriv(s, p, k1, out)
                 return step, substeps
             for i in range(n):
                 s[i] = tmp[i]
             substeps += 1
-    deriv(s, p, k1, out)
     return n_steps, substeps
+
+
+@njit(cache=True)
+def rk4_advance(s, p, dt, n_steps, work, out):
+    """:func:`rk4_steps`, then one evaluation at the final state so that ``out`` (forces,
+    loads, coefficients) and ``work[0]`` (the derivative) describe it, for publishing."""
+    done, substeps = rk4_steps(s, p, dt, n_steps, work, out)
+    deriv(s, p, work[0], out)
+    return done, substeps
 
 
 RECORD_COLUMNS = (State.Y, State.YAW, State.VY, State.VYAW)  # + speed as the last column
@@ -106,12 +113,12 @@ def rk4_record(s, p, dt, n_samples, every, speed_rate, work, out, rec):
         if speed_rate != 0.0:
             for _ in range(every):
                 p[P.SPEED] = max(v0 + speed_rate * steps * dt, 0.1)
-                done, _sub = rk4_advance(s, p, dt, 1, work, out)
+                done, _sub = rk4_steps(s, p, dt, 1, work, out)
                 if done != 1:
                     return k
                 steps += 1
         else:
-            done, _sub = rk4_advance(s, p, dt, every, work, out)
+            done, _sub = rk4_steps(s, p, dt, every, work, out)
             if done != every:
                 return k
             steps += every
