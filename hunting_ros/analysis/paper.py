@@ -11,11 +11,10 @@ import json
 from pathlib import Path
 from typing import Callable
 
-from ..model.params import Config
+from ..model.params import Config, to_flat
 from .critical_speed import PAPER_LOADS
 from .plots import bifurcation_figure, phase_portrait_figure
 from .sweep import Case, CaseResult, run_portrait, run_tasks, speed_grid, sweep
-from ..model.params import to_flat
 
 PORTRAIT_SPEED = 55.0  # [m/s] seed Fig. 13
 
