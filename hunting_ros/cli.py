@@ -127,17 +127,21 @@ _jobs = _number(int, 1, exclusive=False)
 class _Progress:
     """tqdm bar on stderr fed by the analysis' progress(done, total) callback."""
 
-    def __init__(self, desc: str, enabled: bool) -> None:
+    def __init__(self, desc: str, enabled: bool, unit: str = "run") -> None:
         self.bar = None
         self.desc = desc
         self.enabled = enabled
+        self.unit = unit
 
     def __call__(self, done: int, total: int) -> None:
         if not self.enabled:
             return
         if self.bar is None:
             from tqdm import tqdm
-            self.bar = tqdm(total=total, desc=self.desc, unit="run", file=sys.stderr)
+            self.bar = tqdm(total=total, desc=self.desc, unit=self.unit, file=sys.stderr,
+                            bar_format=None if self.unit == "run" else
+                            "{desc}: {percentage:3.0f}%|{bar}| {n:.1f}/{total:.1f} {unit} "
+                            "[{elapsed}<{remaining}]")
         if self.bar.total != total:
             self.bar.total = total
             self.bar.refresh()
@@ -169,6 +173,8 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
     if args.speed_max < args.speed_min:
         raise ParameterError(f"--speed-max {args.speed_max:g} is below --speed-min "
                              f"{args.speed_min:g}")
+    if args.method == "continuation":
+        return _continuation(args, config, [])
     speeds = speed_grid(args.speed_min, args.speed_max, args.speed_step)
     cases = [Case(m, c, w) for m in args.model for c in args.contact for w in args.axle_loads]
     bar = _Progress("sweep", not args.no_progress)
@@ -179,6 +185,8 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
         bar.close()
     for r in results:
         print(_summary_line(r))
+    if args.method == "both":
+        return _continuation(args, config, results)
     if args.json:
         Path(args.json).write_text(json.dumps([r.as_json() for r in results], indent=1))
     if args.csv:
@@ -186,6 +194,108 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
     if args.plot:
         bifurcation_figure(results, args.plot, delta=config.wheelset.delta)
     return 0
+
+
+def _continuation(args: argparse.Namespace, config, sweeps: list) -> int:
+    """Continuation of every case (``hunting continuation``, ``sweep --method``): the
+    table of special points, JSON, CSV and the diagram with ``sweeps`` overlaid.
+    """
+    from .analysis.continuation import continuation_cases
+    from .analysis.plots import continuation_figure
+
+    if args.speed_max < args.speed_min:
+        raise ParameterError(f"--speed-max {args.speed_max:g} is below --speed-min "
+                             f"{args.speed_min:g}")
+    if _track_asked(args):
+        raise ParameterError("continuation follows periodic orbits of the seed's perfect "
+                             "track; drop the --set track_... override")
+    cases = [(m, c, w) for m in args.model for c in args.contact for w in args.axle_loads]
+    bar = _Progress("continuation", not args.no_progress, unit="m/s")
+    try:
+        results = continuation_cases(cases, config, args.speed_min, args.speed_max,
+                                     args.jobs, args.scheduler,
+                                     not getattr(args, "no_period_two", False), bar)
+    finally:
+        bar.close()
+    print(continuation_table(results))
+    if args.json:
+        if sweeps:  # both methods: the sweep's objects, each with its continuation
+            out = [{**r.as_json(), "continuation": c} for r, c in zip(sweeps, results)]
+        else:
+            out = results
+        Path(args.json).write_text(json.dumps(out, indent=1))
+    if args.csv:
+        if sweeps:
+            _write_csv(args.csv, sweeps)
+        path = args.csv if not sweeps else str(Path(args.csv).with_suffix("")) + \
+            "_continuation.csv"
+        _write_continuation_csv(path, results)
+    if args.plot:
+        continuation_figure(results, args.plot, delta=config.wheelset.delta, sweeps=sweeps)
+    return 0 if all(c["branches"][0]["success"] for c in results) else 1
+
+
+def continuation_table(results: list[dict]) -> str:
+    """One line per case, then one per special point (plain text)."""
+    def f(v):
+        return "   -  " if v is None else f"{v:6.2f}"
+    lines = []
+    for c in results:
+        label = f"{c['model']} {c['contact']} {c['axle_load_n'] / 1000:g} kN"
+        main = c["branches"][0]
+        lines.append(f"{label:22} Hopf {f(c['hopf_speed_mps'])} ({c['hopf_type'] or '-'})  "
+                     f"nonlinear {f(c['nonlinear_critical_speed_mps'])}  flange "
+                     f"{f(c['flange_onset_speed_mps'])}  points "
+                     f"{sum(len(b['points']) for b in c['branches'])}: {main['message']}")
+    lines.append("")
+    lines.append(f"{'case':22} {'branch':26} {'special point':16} {'V [m/s]':>8} "
+                 f"{'period [s]':>10} {'max|y| [mm]':>11}")
+    for c in results:
+        label = f"{c['model']} {c['contact']} {c['axle_load_n'] / 1000:g} kN"
+        for b in c["branches"]:
+            for s in b["special_points"]:
+                lines.append(f"{label:22} {b['label']:26} {s['kind']:16} "
+                             f"{s['speed_mps']:8.3f} {s['period_s']:10.4f} "
+                             f"{1000 * s['amplitude_y_m']:11.3f}")
+    return "\n".join(lines)
+
+
+def _write_continuation_csv(path: str, results: list[dict]) -> None:
+    import csv
+
+    with open(path, "w", newline="") as handle:
+        writer = csv.writer(handle)
+        writer.writerow(["model", "contact", "axle_load_n", "branch", "speed_mps", "period_s",
+                         "frequency_hz", "amplitude_y_m", "amplitude_yaw_rad", "stable",
+                         "flange_contact", "largest_multiplier_abs", "trivial_multiplier_abs"])
+        for c in results:
+            for b in c["branches"]:
+                for p in b["points"]:
+                    writer.writerow([
+                        c["model"], c["contact"], c["axle_load_n"], b["label"], p["speed_mps"],
+                        p["period_s"], p["frequency_hz"], p["amplitude_y_m"],
+                        p["amplitude_yaw_rad"], p["stable"], p["flange_contact"],
+                        max(math.hypot(*m) for m in p["multipliers"]),
+                        math.hypot(*p["trivial_multiplier"])])
+
+
+def _load_sweep_json(path: str) -> list:
+    """CaseResults (points only) from a ``hunting sweep --json`` file, for the overlay."""
+    from .analysis.sweep import Case, CaseResult
+
+    try:
+        data = json.loads(Path(path).read_text())
+        return [CaseResult(Case(d["model"], d["contact"], float(d["axle_load_n"])),
+                           list(d["points"])) for d in data]
+    except (ValueError, KeyError, TypeError) as exc:
+        raise ParameterError(f"--sweep-json {path}: not a hunting sweep JSON file ({exc})"
+                             ) from None
+
+
+def _cmd_continuation(args: argparse.Namespace) -> int:
+    config = _config(args)
+    sweeps = _load_sweep_json(args.sweep_json) if args.sweep_json else []
+    return _continuation(args, config, sweeps)
 
 
 def _write_csv(path: str, results) -> None:
@@ -430,7 +540,45 @@ def build_parser() -> argparse.ArgumentParser:
     sw.add_argument("--plot", metavar="FILE", help="write the bifurcation diagram as PNG")
     sw.add_argument("--no-ramp", action="store_true",
                     help="skip the one-run deceleration method")
+    sw.add_argument("--method", choices=("brute-force", "continuation", "both"),
+                    default="brute-force", help="brute-force simulation (default), limit-"
+                    "cycle continuation (as `hunting continuation`), or both, the sweep's "
+                    "points overlaid on the branches in --plot")
     sw.set_defaults(func=_cmd_sweep)
+
+    co = sub.add_parser(
+        "continuation", help="limit-cycle branches with Floquet stability",
+        description="From the Hopf point of each model x contact x axle load, follow the "
+        "hunting limit cycle in speed by pseudo-arclength continuation of periodic orbits "
+        "(single shooting on the compiled RK4), through flange contact, with the Floquet "
+        "multipliers of every cycle; locate folds, period doubling (and follow the period-2 "
+        "branch), torus bifurcations and the flange onset to 0.01 m/s. Seed's perfect "
+        "track (docs/ANALYSIS.md).")
+    co.add_argument("--model", type=_csv_list("model", _choice(MODELS)), default=["3dof"],
+                    help="comma list of 2dof, 3dof (default 3dof)")
+    co.add_argument("--contact", type=_csv_list("contact", _choice(CONTACTS)),
+                    default=["dcc"], help="comma list of scc, dcc (default dcc)")
+    co.add_argument("--axle-loads", type=_csv_list("axle load", lambda v: check(
+        "axle_load", float(v))), default=[0.0], metavar="N,N", help="comma list of axle loads [N]")
+    co.add_argument("--speed-min", type=_positive, default=30.0, help="[m/s] (default 30)")
+    co.add_argument("--speed-max", type=_positive, default=60.0, help="[m/s] (default 60)")
+    co.add_argument("--jobs", type=_jobs, default=1, metavar="N",
+                    help="local worker processes over cases (default 1: a progress bar in "
+                    "m/s along each branch)")
+    co.add_argument("--scheduler", metavar="ADDRESS",
+                    help="run the cases on a Dask distributed scheduler, e.g. tcp://host:8786")
+    co.add_argument("--config", metavar="FILE", help="parameter file (default "
+                    "config/wheelset.yaml)")
+    co.add_argument("--no-progress", action="store_true", help="no progress bar")
+    co.add_argument("--no-period-two", action="store_true",
+                    help="do not follow period-2 branches from period doublings")
+    co.add_argument("--json", metavar="FILE", help="write every branch and point as JSON")
+    co.add_argument("--csv", metavar="FILE", help="write one row per cycle as CSV")
+    co.add_argument("--plot", metavar="FILE", help="write the bifurcation diagram as PNG")
+    co.add_argument("--sweep-json", metavar="FILE", help="overlay the points of a "
+                    "`hunting sweep --json` file on the plot")
+    _add_set_flag(co)
+    co.set_defaults(func=_cmd_continuation)
 
     pf = sub.add_parser(
         "paper-figures", help="regenerate seed Figs. 6-13 and a table of critical speeds",

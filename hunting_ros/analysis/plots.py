@@ -104,3 +104,95 @@ def phase_portrait_figure(portraits: Sequence[tuple[str, dict]], path: str | Pat
     fig.savefig(path, dpi=80)
     plt.close(fig)
     return path
+
+
+_SPECIAL_MARKERS = {"hopf": ("o", "Hopf"), "fold": ("s", "fold"),
+                    "period_doubling": ("D", "period doubling"), "torus": ("^", "torus"),
+                    "flange_onset": ("v", "flange onset")}
+
+
+def _runs(points: list[dict]) -> list[list[dict]]:
+    """Consecutive points of equal stability, each run sharing its end point with the next."""
+    runs: list[list[dict]] = []
+    for p in points:
+        if runs and runs[-1][-1]["stable"] == p["stable"]:
+            runs[-1].append(p)
+        else:
+            if runs:
+                runs[-1].append(p)  # close the gap at the change
+            runs.append([p])
+    return runs
+
+
+def continuation_figure(cases: Sequence[dict], path: str | Path, title: str = "",
+                        delta: float | None = 0.00923,
+                        sweeps: Sequence[CaseResult] = ()) -> Path:
+    """Limit-cycle branches of ``hunting continuation`` (its JSON case objects): amplitude
+    max |y|, hunting frequency and the largest non-trivial Floquet multiplier against
+    speed, one colour per case; stable cycles solid, unstable dashed, the equilibrium
+    (y = 0) solid up to the Hopf point and dashed beyond; special points marked; the
+    brute-force sweep's points (``sweeps``, matched by case) overlaid as small markers.
+    """
+    fig, axes = plt.subplots(3, 1, figsize=(8, 10), sharex=True,
+                             gridspec_kw={"height_ratios": [3, 1.4, 1.4]})
+    amp, freq, mult = axes
+    speeds_all = [c["speed_min_mps"] for c in cases] + [c["speed_max_mps"] for c in cases]
+    by_case = {(r.case.model, r.case.contact, r.case.axle_load): r for r in sweeps}
+    kinds_seen: set[str] = set()
+    for colour, case in zip(_COLOURS * 3, cases):
+        label = f"{case['model']} {case['contact']} {case['axle_load_n'] / 1000:g} kN"
+        hopf = case["hopf_speed_mps"]
+        if hopf is not None:
+            amp.plot([min(speeds_all), hopf], [0, 0], "-", color=colour, lw=1.5)
+            amp.plot([hopf, max(speeds_all)], [0, 0], "--", color=colour, lw=1.0)
+        for b, branch in enumerate(case["branches"]):
+            pts = [p for p in branch["points"]
+                   if case["speed_min_mps"] <= p["speed_mps"] <= case["speed_max_mps"]]
+            for k, run in enumerate(_runs(pts)):
+                style = "-" if run[0]["stable"] else "--"
+                v = [p["speed_mps"] for p in run]
+                amp.plot(v, [1000 * p["amplitude_y_m"] for p in run], style, color=colour,
+                         lw=1.6 if b == 0 else 1.0,
+                         label=label if b == 0 and k == 0 else None)
+                freq.plot(v, [p["frequency_hz"] for p in run], style, color=colour, lw=1.2)
+                mult.plot(v, [max((m[0] ** 2 + m[1] ** 2) ** 0.5 for m in p["multipliers"])
+                              for p in run], style, color=colour, lw=1.2)
+            for s in branch["special_points"]:
+                marker, _ = _SPECIAL_MARKERS[s["kind"]]
+                kinds_seen.add(s["kind"])
+                amp.scatter([s["speed_mps"]], [1000 * s["amplitude_y_m"]], marker=marker,
+                            s=46, facecolors="white", edgecolors=colour, linewidths=1.4,
+                            zorder=5)
+        res = by_case.get((case["model"], case["contact"], case["axle_load_n"]))
+        if res is not None:
+            for branch, face in (("small", colour), ("large", "none")):
+                pts = _points(res, branch)
+                amp.scatter([p["speed_mps"] for p in pts],
+                            [1000 * p["max_abs_y_m"] for p in pts], s=12, marker=".",
+                            facecolors=face, edgecolors=colour, alpha=0.7)
+    for kind in _SPECIAL_MARKERS:
+        if kind in kinds_seen:
+            marker, name = _SPECIAL_MARKERS[kind]
+            amp.scatter([], [], marker=marker, s=46, facecolors="white", edgecolors="k",
+                        label=name)
+    if delta:
+        amp.axhline(1000 * delta, color="k", ls=":", lw=0.8)
+        amp.text(max(speeds_all), 1000 * delta, "flange clearance ", va="bottom", ha="right",
+                 fontsize=8)
+    mult.axhline(1.0, color="k", ls=":", lw=0.8)
+    amp.set_ylabel("amplitude max |y| [mm]")
+    amp.legend(fontsize=8, loc="upper left")
+    freq.set_ylabel("frequency [Hz]")
+    mult.set_ylabel("largest |Floquet\nmultiplier|")
+    mult.set_xlabel("forward speed V [m/s]")
+    for ax in axes:
+        ax.grid(alpha=0.3)
+    overlay = "; dots: brute-force sweep (filled small, open large disturbance)" if sweeps \
+        else ""
+    fig.suptitle((title + "\n" if title else "") + "continuation: stable solid, unstable "
+                 "dashed (equilibrium at y = 0)" + overlay, fontsize=10)
+    fig.tight_layout()
+    path = Path(path)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path

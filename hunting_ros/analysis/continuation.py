@@ -1,0 +1,454 @@
+"""
+Limit-cycle continuation with Floquet stability: hunting branches followed exactly.
+
+Periodic orbits are solved by single shooting on the compiled RK4 (``model.periodic.Flow``):
+unknowns the reduced state u at a section, the period T and the speed V; equations
+Phi(u, T, V) - u = 0 and the phase condition y_dot(0) = 0 (the orbit starts where y is
+extreme). The branch is followed in V by pseudo-arclength continuation (predictor along
+the tangent, Newton corrector orthogonal to it, step adapted to the corrector's
+convergence) in scaled variables (mm, mrad, cm/s, 0.1 s, m/s). It starts at the Hopf point
+from the critical eigenvector with a 0.1 mm amplitude. The Jacobian is by forward
+differences of whole periods; its first block plus the identity is the monodromy matrix,
+whose eigenvalues are the Floquet multipliers (the one nearest 1 along the flow is the
+trivial one and is reported apart). Special points are found by sign changes between
+points and located by a secant on the arclength to 0.002 m/s: folds (dV/ds = 0), period
+doubling (a real multiplier through -1; the period-2 branch is then started along its
+eigenvector and continued itself), torus bifurcations (a complex pair through |mu| = 1),
+and the flange onset (max |y| = delta). The flange force is piecewise linear: where an
+orbit touches the flange the difference quotients straddle the kink, which costs the
+corrector iterations (quadratic convergence becomes linear-ish) but not the accuracy of
+the converged orbit, whose residual is at the integration tolerance (docs/ANALYSIS.md).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..model.linear import hopf_speed
+from ..model.params import Config
+from ..model.periodic import Flow
+
+SCALES = {"x": 1e-4, "y": 1e-3, "yaw": 1e-3, "vx": 1e-3, "vy": 1e-2, "vyaw": 1e-2,
+          "vspin": 1e-2}  # reduced coordinates' units of the continuation (m, rad, m/s)
+PERIOD_SCALE = 0.1  # [s]
+SPEED_SCALE = 1.0  # [m/s]
+START_AMPLITUDE = 1e-4  # [m] of y on the first cycle beside the Hopf point
+FD_STEP = 1e-6  # forward-difference step in scaled units
+TOLERANCE = 1e-9  # Newton: residual and step, scaled
+LOCATE_TOL = 0.002  # [m/s] special points located to this
+MAX_AMPLITUDE = 0.03  # [m] a branch stops beyond this lateral amplitude
+
+
+@dataclass
+class CyclePoint:
+    """One periodic orbit of a branch."""
+
+    speed: float  # [m/s]
+    period: float  # [s]
+    state: np.ndarray  # reduced state at the section (y_dot = 0)
+    multipliers: np.ndarray  # non-trivial Floquet multipliers (complex)
+    trivial: complex  # the one along the flow, ideally 1
+    amplitude_y: float  # max |y| over the orbit [m]
+    amplitude_yaw: float  # max |psi| over the orbit [rad]
+    flange: bool  # max |y| > delta
+    tangent: np.ndarray = field(repr=False, default=None)
+
+    @property
+    def stable(self) -> bool:
+        """All non-trivial multipliers inside the unit circle."""
+        return bool(np.all(np.abs(self.multipliers) < 1.0))
+
+    def as_json(self) -> dict:
+        """JSON object of a point (units in the keys)."""
+        return {"speed_mps": self.speed, "period_s": self.period,
+                "frequency_hz": 1.0 / self.period, "amplitude_y_m": self.amplitude_y,
+                "amplitude_yaw_rad": self.amplitude_yaw,
+                "multipliers": [[float(m.real), float(m.imag)] for m in self.multipliers],
+                "trivial_multiplier": [float(self.trivial.real), float(self.trivial.imag)],
+                "stable": self.stable, "flange_contact": self.flange}
+
+
+@dataclass(frozen=True)
+class SpecialPoint:
+    """A bifurcation (or the flange onset) located on a branch."""
+
+    kind: str  # hopf, fold, period_doubling, torus, flange_onset
+    speed: float  # [m/s]
+    period: float  # [s]
+    amplitude_y: float  # [m]
+    beside_stable: bool = True  # a stable cycle on one side of it (or both)
+
+    def as_json(self) -> dict:
+        """JSON object."""
+        return {"kind": self.kind, "speed_mps": round(self.speed, 4), "period_s": self.period,
+                "amplitude_y_m": self.amplitude_y, "beside_stable": self.beside_stable}
+
+
+@dataclass
+class Branch:
+    """A followed branch of limit cycles."""
+
+    label: str
+    period_multiple: int  # 1: from the Hopf point; 2: born at a period doubling
+    points: list[CyclePoint]
+    specials: list[SpecialPoint]
+    success: bool
+    message: str
+
+    def as_json(self) -> dict:
+        """JSON object of the branch."""
+        return {"label": self.label, "period_multiple": self.period_multiple,
+                "success": self.success, "message": self.message,
+                "special_points": [s.as_json() for s in self.specials],
+                "points": [p.as_json() for p in self.points]}
+
+
+class Continuation:
+    """Pseudo-arclength continuation of the limit cycles of one configuration.
+
+    :param speed_min, speed_max: the range the branch is followed in [m/s]
+    :param step: initial arclength step (scaled units); ``step_max`` its largest
+    :param progress: called with the speed of each new point
+    """
+
+    def __init__(self, config: Config, speed_min: float, speed_max: float,
+                 step: float = 0.05, step_max: float = 0.5, max_points: int = 600,
+                 progress: Callable[[float], None] | None = None) -> None:
+        self.flow = Flow(config)
+        self.config = config
+        self.speed_min, self.speed_max = speed_min, speed_max
+        self.step, self.step_max, self.max_points = step, step_max, max_points
+        self.progress = progress
+        self.scale = np.array([SCALES[name] for name in self.flow.labels]
+                              + [PERIOD_SCALE, SPEED_SCALE])
+        self.n = self.flow.n
+        self.multiple = 1
+
+    # ----- the shooting equations in scaled variables -----
+    def _unpack(self, w: np.ndarray) -> tuple[np.ndarray, float, float]:
+        z = w * self.scale
+        return z[:self.n], float(z[self.n]), float(z[self.n + 1])
+
+    def residual(self, w: np.ndarray) -> np.ndarray:
+        """(Phi(u, T, V) - u) / scale and the phase condition y_dot(0) = 0."""
+        u, period, speed = self._unpack(w)
+        end = self.flow(u, period, speed)
+        return np.concatenate([(end - u) / self.scale[:self.n],
+                               [u[self.flow.vy] / self.scale[self.flow.vy]]])
+
+    def jacobian(self, w: np.ndarray, r0: np.ndarray | None = None
+                 ) -> tuple[np.ndarray, np.ndarray]:
+        """(residual, its Jacobian by forward differences)."""
+        r0 = self.residual(w) if r0 is None else r0
+        jac = np.empty((self.n + 1, self.n + 2))
+        for j in range(self.n + 2):
+            dw = w.copy()
+            dw[j] += FD_STEP
+            jac[:, j] = (self.residual(dw) - r0) / FD_STEP
+        return r0, jac
+
+    def _correct(self, w: np.ndarray, extra: Callable[[np.ndarray], tuple[float, np.ndarray]]
+                 ) -> tuple[np.ndarray, np.ndarray, int] | None:
+        """Newton on residual(w) = 0 and extra(w) = 0; (w, Jacobian, iterations)."""
+        for iteration in range(1, 13):
+            r, jac = self.jacobian(w)
+            if not np.all(np.isfinite(r)):
+                return None
+            value, row = extra(w)
+            system = np.vstack([jac, row])
+            rhs = -np.concatenate([r, [value]])
+            try:
+                delta = np.linalg.solve(system, rhs)
+            except np.linalg.LinAlgError:
+                return None
+            w = w + delta
+            if np.linalg.norm(delta) < TOLERANCE * 10 and np.linalg.norm(r) < 1e-6:
+                r, jac = self.jacobian(w)
+                return w, jac, iteration
+            if np.linalg.norm(delta) > 10.0:
+                return None  # diverging
+        return None
+
+    def _tangent(self, jac: np.ndarray, previous: np.ndarray) -> np.ndarray:
+        system = np.vstack([jac, previous])
+        t = np.linalg.solve(system, np.concatenate([np.zeros(self.n + 1), [1.0]]))
+        t /= np.linalg.norm(t)
+        return t if t @ previous >= 0 else -t
+
+    def _point(self, w: np.ndarray, jac: np.ndarray, tangent: np.ndarray) -> CyclePoint:
+        u, period, speed = self._unpack(w)
+        monodromy = jac[:self.n, :self.n] + np.eye(self.n)
+        values = np.linalg.eigvals(monodromy)
+        k = int(np.argmin(np.abs(values - 1.0)))
+        orbit = self.flow.orbit(u, period, speed)
+        amp_y = float(np.abs(orbit[:, self.flow.y]).max())
+        return CyclePoint(speed, period / self.multiple, u, np.delete(values, k), values[k],
+                          amp_y, float(np.abs(orbit[:, self.flow.yaw]).max()),
+                          amp_y > self.flow.delta, tangent)
+
+    # ----- starting -----
+    def start_at_hopf(self, hopf: float) -> tuple[CyclePoint, SpecialPoint] | None:
+        """The first cycle beside the Hopf point at speed ``hopf``, from its critical
+        eigenvector.
+        """
+        vector, omega = self.flow.hopf_mode(hopf)
+        eq = self.flow.equilibrium(hopf)
+        phase = math.pi / 2 - np.angle(vector[self.flow.vy])  # y_dot(0) = 0
+        shape = np.real(vector * np.exp(1j * phase))
+        if shape[self.flow.y] < 0:
+            shape = -shape
+        u0 = eq + START_AMPLITUDE * shape / shape[self.flow.y]
+        w = np.concatenate([u0, [2 * math.pi / omega, hopf]]) / self.scale
+        target = (eq[self.flow.y] + START_AMPLITUDE) / self.scale[self.flow.y]
+        row = np.zeros(self.n + 2)
+        row[self.flow.y] = 1.0
+        solved = self._correct(w, lambda v: (v[self.flow.y] - target, row))
+        if solved is None:
+            return None
+        w, jac, _ = solved
+        tangent = self._tangent(jac, row)  # towards larger amplitude
+        special = SpecialPoint("hopf", hopf, 2 * math.pi / omega, 0.0)
+        return self._point(w, jac, tangent), special
+
+    # ----- following -----
+    def follow(self, first: CyclePoint, label: str, multiple: int = 1) -> Branch:
+        """Continue from ``first`` (with its tangent) until the speed range ends."""
+        self.multiple = multiple
+        points, specials = [first], []
+        w = self._pack(first)
+        tangent = first.tangent
+        step = self.step
+        message = "speed range left"
+        while len(points) < self.max_points:
+            predicted = w + step * tangent
+            solved = self._correct(predicted, lambda v, t=tangent, p=predicted: (
+                float(t @ (v - p)), t))
+            if solved is None:
+                step *= 0.5
+                if step < 1e-4:
+                    message = f"corrector failed at {points[-1].speed:.3f} m/s"
+                    break
+                continue
+            w_new, jac, iterations = solved
+            new_tangent = self._tangent(jac, tangent)
+            point = self._point(w_new, jac, new_tangent)
+            specials += self._specials_between(points[-1], point, w, tangent)
+            points.append(point)
+            if self.progress:
+                self.progress(point.speed)
+            w, tangent = w_new, new_tangent
+            step = min(self.step_max, step * (1.5 if iterations <= 3 else 0.7))
+            if not self.speed_min <= point.speed <= self.speed_max:
+                break
+            if point.amplitude_y > MAX_AMPLITUDE:
+                message = f"amplitude beyond {MAX_AMPLITUDE * 1000:g} mm"
+                break
+        else:
+            message = "point budget used"
+        return Branch(label, multiple, points, specials, True, message)
+
+    def _pack(self, point: CyclePoint) -> np.ndarray:
+        return np.concatenate([point.state, [point.period * self.multiple, point.speed]]) \
+            / self.scale
+
+    # ----- special points -----
+    def _tests(self, point: CyclePoint) -> dict[str, float]:
+        """Test functions whose sign changes mark the special points."""
+        mult = point.multipliers
+        real = mult[np.abs(mult.imag) < 1e-7].real
+        pairs = mult[mult.imag > 1e-7]
+        return {
+            "fold": float(point.tangent[self.n + 1]),
+            "period_doubling": float(np.min(real + 1.0)) if real.size else 1.0,
+            "torus": float(np.max(np.abs(pairs)) - 1.0) if pairs.size else -1.0,
+            "flange_onset": point.amplitude_y - self.flow.delta,
+        }
+
+    def _specials_between(self, a: CyclePoint, b: CyclePoint, w_a: np.ndarray,
+                          tangent_a: np.ndarray) -> list[SpecialPoint]:
+        found = []
+        ta, tb = self._tests(a), self._tests(b)
+        arc = float(np.linalg.norm(self._pack(b) - w_a))
+        for kind in ta:
+            if ta[kind] * tb[kind] < 0.0:
+                special = self._locate(kind, w_a, tangent_a, arc, ta[kind], tb[kind], a, b)
+                found.append(SpecialPoint(special.kind, special.speed, special.period,
+                                          special.amplitude_y, a.stable or b.stable))
+        return found
+
+    def _locate(self, kind: str, w_a: np.ndarray, tangent: np.ndarray, arc: float,
+                fa: float, fb: float, a: CyclePoint, b: CyclePoint) -> SpecialPoint:
+        """Secant (regula falsi) on the arclength between a and b for the test function."""
+        lo, hi, f_lo, f_hi = 0.0, arc, fa, fb
+        best = b
+        for _ in range(20):
+            s = lo - f_lo * (hi - lo) / (f_hi - f_lo) if f_hi != f_lo else 0.5 * (lo + hi)
+            s = min(max(s, lo + 0.05 * (hi - lo)), hi - 0.05 * (hi - lo))
+            predicted = w_a + s * tangent
+            solved = self._correct(predicted, lambda v, t=tangent, p=predicted: (
+                float(t @ (v - p)), t))
+            if solved is None:
+                break
+            w, jac, _ = solved
+            point = self._point(w, jac, self._tangent(jac, tangent))
+            value = self._tests(point)[kind]
+            best = point
+            if value * f_lo > 0:
+                lo, f_lo = s, value
+            else:
+                hi, f_hi = s, value
+            if abs(self._unpack(w_a + hi * tangent)[2] - self._unpack(w_a + lo * tangent)[2]) \
+                    < LOCATE_TOL:
+                break
+        return SpecialPoint(kind, best.speed, best.period, best.amplitude_y)
+
+    def period_two_start(self, at: SpecialPoint, near: CyclePoint) -> CyclePoint | None:
+        """The first cycle of the period-2 branch born at a period doubling: the period-1
+        cycle there displaced along the eigenvector of the multiplier -1.
+        """
+        self.multiple = 1
+        w = self._pack(near)
+        r, jac = self.jacobian(w)
+        monodromy = jac[:self.n, :self.n] + np.eye(self.n)
+        values, vectors = np.linalg.eig(monodromy)
+        k = int(np.argmin(np.abs(values + 1.0)))
+        direction = np.real(vectors[:, k])
+        direction /= np.linalg.norm(direction)
+        self.multiple = 2
+        start = w.copy()
+        start[self.n] *= 2.0
+        offset = 0.2  # scaled units along the eigenvector
+        start[:self.n] += offset * direction
+        row = np.zeros(self.n + 2)
+        row[:self.n] = direction
+        target = float(direction @ w[:self.n]) + offset
+        solved = self._correct(start, lambda v: (float(row @ v) - target, row))
+        if solved is None:
+            return None
+        w2, jac2, _ = solved
+        if abs(self._unpack(w2)[1] / 2 - near.period) > 0.5 * near.period:
+            return None
+        return self._point(w2, jac2, self._tangent(jac2, row))
+
+
+def continue_case(config: Config, speed_min: float, speed_max: float,
+                  period_two: bool = True, step_max: float = 0.5,
+                  progress: Callable[[float], None] | None = None) -> list[Branch]:
+    """The hunting branch from the Hopf point (and period-2 branches born on it)."""
+    found = hopf_speed(config)
+    if found.speed is None:
+        return [Branch("period 1", 1, [], [], False, f"no Hopf point: {found.message}")]
+    if found.speed > speed_max:
+        return [Branch("period 1", 1, [], [], False, f"the Hopf point ({found.speed:.2f} m/s) "
+                       f"is above the speed range's end ({speed_max:g} m/s)")]
+    # the branch is followed from the Hopf point even if it lies below the range
+    cont = Continuation(config, min(speed_min, found.speed - 1.0), speed_max,
+                        step_max=step_max, progress=progress)
+    started = cont.start_at_hopf(found.speed)
+    if started is None:
+        return [Branch("period 1", 1, [], [], False, "no first cycle converged beside the "
+                       f"Hopf point at {found.speed:.2f} m/s")]
+    first, hopf = started
+    main = cont.follow(first, "period 1")
+    main.specials.insert(0, hopf)
+    branches = [main]
+    if period_two:
+        for special in [s for s in main.specials if s.kind == "period_doubling"]:
+            near = min(main.points, key=lambda p: abs(p.speed - special.speed))
+            start = cont.period_two_start(special, near)
+            if start is None:
+                main.message += f"; no period-2 branch found at {special.speed:.2f} m/s"
+                continue
+            branches.append(cont.follow(start, f"period 2 from {special.speed:.2f} m/s", 2))
+    return branches
+
+
+def summarise(branches: Sequence[Branch]) -> dict:
+    """The speeds a user asks for first, from the followed branches (JSON keys).
+
+    The nonlinear critical speed is the lowest speed at which a stable cycle was found:
+    the Hopf speed when the branch leaves it stable towards higher speeds
+    (supercritical), else the fold where an unstable branch turns stable.
+    """
+    main = branches[0]
+    hopf = next((s for s in main.specials if s.kind == "hopf"), None)
+    hopf_type = None
+    if hopf is not None and main.points:
+        first = main.points[0]
+        hopf_type = ("supercritical" if first.speed >= hopf.speed and first.stable else
+                     "subcritical" if first.speed < hopf.speed and not first.stable else
+                     "degenerate")
+    candidates = [p.speed for b in branches for p in b.points if p.stable]
+    candidates += [s.speed for b in branches for s in b.specials
+                   if s.kind == "fold" and s.beside_stable]
+    if hopf_type == "supercritical":
+        candidates.append(hopf.speed)
+
+    def speeds(kind: str) -> list[float]:
+        return [round(s.speed, 4) for b in branches for s in b.specials if s.kind == kind]
+    flange = speeds("flange_onset")
+    return {
+        "hopf_speed_mps": None if hopf is None else round(hopf.speed, 4),
+        "hopf_type": hopf_type,
+        "nonlinear_critical_speed_mps": round(min(candidates), 4) if candidates else None,
+        "flange_onset_speed_mps": flange[0] if flange else None,
+        "fold_speeds_mps": speeds("fold"),
+        "period_doubling_speeds_mps": speeds("period_doubling"),
+        "torus_speeds_mps": speeds("torus"),
+    }
+
+
+def run_continuation(flat: dict, model: str, contact: str, axle_load: float,
+                     speed_min: float, speed_max: float, period_two: bool = True,
+                     progress: Callable[[float], None] | None = None) -> dict:
+    """One case as plain data (for local processes or Dask, like the sweep's points):
+    the JSON object of ``hunting continuation``, on the seed's perfect track.
+    """
+    from ..model.params import from_flat
+
+    config = from_flat({**flat, "model": model, "contact": contact, "axle_load": axle_load,
+                        "track_irregularity": "none"})
+    branches = continue_case(config, speed_min, speed_max, period_two, progress=progress)
+    return {"model": model, "contact": contact, "axle_load_n": axle_load,
+            "speed_min_mps": speed_min, "speed_max_mps": speed_max,
+            "time_step_s": config.operating.time_step, **summarise(branches),
+            "branches": [b.as_json() for b in branches]}
+
+
+def continuation_cases(cases: Sequence[tuple[str, str, float]], config: Config,
+                       speed_min: float, speed_max: float, jobs: int = 1,
+                       scheduler: str | None = None, period_two: bool = True,
+                       progress: Callable[[float, float], None] | None = None) -> list[dict]:
+    """Every (model, contact, axle load) case, serially (``progress(advance, total)`` called
+    with the speed advanced along each branch, total the speed range times the cases), on
+    ``jobs`` processes or on a Dask scheduler (one range's worth as each case ends);
+    results in case order.
+    """
+    from ..model.params import to_flat
+    from .sweep import run_tasks
+
+    flat = to_flat(config)
+    span = speed_max - speed_min
+    total = span * len(cases)
+    if jobs <= 1 and not scheduler:
+        results = []
+        for case in cases:
+            reached = [speed_min]
+
+            def advance(speed: float, reached=reached) -> None:
+                if progress and speed > reached[0]:
+                    progress(min(speed, speed_max) - reached[0], total)
+                    reached[0] = min(speed, speed_max)
+            results.append(run_continuation(flat, *case, speed_min, speed_max, period_two,
+                                            advance))
+            if progress:
+                progress(speed_max - reached[0], total)
+        return results
+    tasks = [(run_continuation, (flat, *case, speed_min, speed_max, period_two))
+             for case in cases]
+    return run_tasks(tasks, jobs, scheduler,
+                     (lambda n: progress(n * span, total)) if progress else None)

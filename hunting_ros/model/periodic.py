@@ -1,0 +1,108 @@
+"""
+The flow map of the wheelset for shooting: periodic orbits and their Floquet multipliers.
+
+``Flow`` integrates the reduced state (the coordinates of the linearisation,
+``linear.reduced_states``: y, psi and rates for the 2dof; x, y, psi, their rates and the
+spin rate for the 3dof; the spin angle is ignorable) over a time T at a speed V with the
+same compiled RK4 as every other run, in N = ceil(T / time_step) equal steps of T / N (its
+stiffness substeps included), on the seed's perfect track. The continuation of limit
+cycles (``analysis/continuation.py``) is built on it.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .integrate import rk4_steps
+from .layout import N_OUT, N_STATE, Out, P, State
+from .linear import equilibrium, jacobian, reduced_states
+from .params import Config
+
+
+class Flow:
+    """Phi(u, T, V): the reduced state after a time T at speed V.
+
+    :param config: the wheelset (its track is ignored: the perfect one is used)
+    """
+
+    def __init__(self, config: Config) -> None:
+        if config.track.track_irregularity != "none":
+            config = config.replace(track_irregularity="none")
+        from .system import pack
+
+        self.config = config
+        self.p = pack(config)
+        self.dt = config.operating.time_step
+        self.states = reduced_states(config)
+        self.labels = tuple(s.name.lower() for s in self.states)
+        self.n = len(self.states)
+        self.y = self.states.index(State.Y)
+        self.yaw = self.states.index(State.YAW)
+        self.vy = self.states.index(State.VY)
+        self._work = np.zeros((5, N_STATE))
+        self._out = np.zeros(N_OUT)
+
+    def _full(self, u: np.ndarray) -> np.ndarray:
+        s = np.zeros(N_STATE)
+        s[list(self.states)] = u
+        return s
+
+    def __call__(self, u: np.ndarray, period: float, speed: float) -> np.ndarray:
+        """The reduced state a time ``period`` after ``u`` at ``speed``; NaN if the state
+        stopped being finite.
+        """
+        s = self._full(u)
+        self.p[P.SPEED] = speed
+        steps = max(1, math.ceil(period / self.dt - 1e-9))
+        done, _ = rk4_steps(s, self.p, period / steps, steps, self._work, self._out)
+        if done != steps:
+            return np.full(self.n, np.nan)
+        return s[list(self.states)]
+
+    def orbit(self, u: np.ndarray, period: float, speed: float, samples: int = 400
+              ) -> np.ndarray:
+        """The reduced state at ``samples`` instants over one period, (samples, n)."""
+        s = self._full(u)
+        self.p[P.SPEED] = speed
+        steps = max(samples, math.ceil(period / self.dt - 1e-9))
+        steps += -steps % samples
+        per = steps // samples
+        out = np.empty((samples, self.n))
+        for k in range(samples):
+            out[k] = s[list(self.states)]
+            rk4_steps(s, self.p, period / steps, per, self._work, self._out)
+        return out
+
+    def flange_force_over(self, u: np.ndarray, period: float, speed: float) -> float:
+        """Largest flange force along the orbit [N] (0: no flange contact)."""
+        from .equations import deriv
+
+        ds = np.zeros(N_STATE)
+        self.p[P.SPEED] = speed
+        largest = 0.0
+        for row in self.orbit(u, period, speed):
+            deriv(self._full(row), self.p, ds, self._out)
+            largest = max(largest, abs(float(self._out[Out.FLANGE])))
+        return largest
+
+    def equilibrium(self, speed: float) -> np.ndarray:
+        """The centred equilibrium's reduced state at ``speed``."""
+        self.p[P.SPEED] = speed
+        return equilibrium(self.config, self.p)[list(self.states)]
+
+    def hopf_mode(self, speed: float) -> tuple[np.ndarray, float]:
+        """Eigenvector (complex, reduced) and angular frequency of the least stable
+        oscillatory mode of the linearisation at ``speed``.
+        """
+        matrix, _, _ = jacobian(self.config, speed)
+        values, vectors = np.linalg.eig(matrix)
+        oscillatory = np.nonzero(np.abs(values.imag) > 1e-6)[0]
+        k = oscillatory[np.argmax(values[oscillatory].real)]
+        return vectors[:, k], abs(float(values[k].imag))
+
+    @property
+    def delta(self) -> float:
+        """The flange clearance [m]."""
+        return float(self.p[P.DELTA])

@@ -1,0 +1,232 @@
+"""Limit-cycle continuation against things it does not use: a second integrator (Radau),
+long runs of the ordinary stepper from perturbed cycles, the eigenvalues at the Hopf
+point, and halved steps and tolerances (docs/ANALYSIS.md, "Continuation").
+"""
+
+import json
+import math
+
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+
+from hunting_ros import cli
+from hunting_ros.analysis.continuation import continue_case, summarise
+from hunting_ros.model import load_config, simulate
+from hunting_ros.model.equations import deriv
+from hunting_ros.model.layout import N_OUT, N_STATE, State
+from hunting_ros.model.linear import hopf_speed
+from hunting_ros.model.periodic import Flow
+from hunting_ros.model.system import pack
+
+
+def seed(**changes):
+    """The seed's perfect-track wheelset (the model continuation follows)."""
+    return load_config(track_irregularity="none", **changes)
+
+
+@pytest.fixture(scope="module")
+def nominal():
+    """2DOF SCC 0 kN from its Hopf point to 60 m/s: (config, branches)."""
+    config = seed(model="2dof", contact="scc", axle_load=0.0)
+    return config, continue_case(config, 30.0, 60.0)
+
+
+def near(branch, speed):
+    return min(branch.points, key=lambda p: abs(p.speed - speed))
+
+
+def full_state(config, point):
+    s = np.zeros(N_STATE)
+    s[list(Flow(config).states)] = point.state
+    return s
+
+
+def radau_crossings(config, s0, speed, duration):
+    """Radau (rtol 1e-10) from s0: times of y_dot = 0 with y > 0 (the orbit's section) and
+    the dense solution.
+    """
+    p = pack(config)
+    p_out = np.zeros(N_OUT)
+
+    def rhs(_t, s):
+        ds = np.zeros(N_STATE)
+        deriv(s, p, ds, p_out)
+        return ds
+
+    def section(_t, s):
+        return s[State.VY]
+    section.direction = -1.0
+    sol = solve_ivp(rhs, (0.0, duration), s0, method="Radau", rtol=1e-10, atol=1e-13,
+                    events=section, dense_output=True)
+    assert sol.success, sol.message
+    return sol.t_events[0], sol
+
+
+@pytest.mark.parametrize("speed", [48.0, 55.0], ids=["free", "flange"])
+def test_a_second_integrator_stays_on_the_computed_cycle(nominal, speed):
+    """Radau from the computed cycle, 25 periods: the period (mean section interval) within
+    0.05 % and max |y| over the last two periods within 0.1 % of the continuation's.
+    Measured when written: 5e-7 / 3e-6 relative (48 m/s), 3e-5 / 2e-5 (55 m/s, flange).
+    """
+    config, branches = nominal
+    point = near(branches[0], speed)
+    assert point.flange == (speed > 51.0)
+    periods = 25
+    times, sol = radau_crossings(config.replace(speed=point.speed), full_state(config, point),
+                                 point.speed, periods * point.period * 1.02)
+    assert len(times) >= periods, f"only {len(times)} section crossings in {periods} periods"
+    period = float(np.mean(np.diff(times[-10:])))
+    assert abs(period / point.period - 1.0) < 5e-4, (period, point.period)
+    t = np.linspace(times[-3], times[-1], 4000)
+    amplitude = float(np.abs(sol.sol(t)[State.Y]).max())
+    assert abs(amplitude / point.amplitude_y - 1.0) < 1e-3, (amplitude, point.amplitude_y)
+
+
+def peak_errors(result, amplitude):
+    """Successive maxima of y (parabolic refinement) minus the cycle amplitude."""
+    y = result.states[:, State.Y]
+    k = np.nonzero((y[1:-1] > y[:-2]) & (y[1:-1] >= y[2:]) & (y[1:-1] > 0))[0] + 1
+    a, b, c = y[k - 1], y[k], y[k + 1]
+    peaks = b + 0.125 * (a - c) ** 2 / (2 * b - a - c)
+    return peaks - amplitude
+
+
+def test_the_leading_multiplier_predicts_how_a_perturbed_cycle_returns(nominal):
+    """The ordinary stepper from the 48 m/s cycle with y and y_dot scaled by 1.03: the
+    amplitude error shrinks per period by the largest non-trivial multiplier (real, about
+    0.98 there) to 2 %, and the run ends on the cycle.
+    """
+    config, branches = nominal
+    point = near(branches[0], 48.0)
+    mu = point.multipliers[np.argmax(np.abs(point.multipliers))]
+    assert point.stable and abs(mu.imag) < 1e-9 and 0.9 < mu.real < 1.0
+    s0 = full_state(config, point)
+    s0[[State.Y, State.VY]] *= 1.03
+    run = simulate(config.replace(speed=point.speed), 200 * point.period, s0)
+    assert run.success, run.message
+    errors = peak_errors(run, point.amplitude_y)
+    assert errors.size > 190 and np.all(errors[:60] > 0)
+    rate = math.exp(np.polyfit(np.arange(5, 60), np.log(errors[5:60]), 1)[0])
+    assert abs(rate / mu.real - 1.0) < 0.02, (rate, mu.real)
+    assert abs(errors[-1]) < 0.05 * errors[0]  # 0.98 ** 200 = 0.018
+
+
+def test_a_cycle_in_flange_contact_attracts_within_a_few_periods(nominal):
+    """At 55 m/s the flange makes the cycle strongly attracting (|mu| about 0.01): a 3 %
+    perturbation shrinks by that factor each period (measured when written: 4.9e-4, then
+    5.7e-6 of the amplitude) down to the stepper's peak resolution (1e-6).
+    """
+    config, branches = nominal
+    point = near(branches[0], 55.0)
+    largest = float(np.abs(point.multipliers).max())
+    assert point.flange and largest < 0.05
+    s0 = full_state(config, point)
+    s0[[State.Y, State.VY]] *= 1.03
+    run = simulate(config.replace(speed=point.speed), 8 * point.period, s0)
+    errors = np.abs(peak_errors(run, point.amplitude_y)) / point.amplitude_y
+    assert errors[0] < 0.03 * 3 * largest, (errors, largest)
+    assert errors[1] < 3 * largest * errors[0]
+    assert np.all(errors[2:] < 1e-5), errors
+
+
+def test_near_the_hopf_point_amplitude_is_linear_and_frequency_the_eigenvalue(nominal):
+    """Below 2.5 mm the amplitude is a straight line in V whose zero is the Hopf speed
+    (within 0.05 m/s; the damper's V|V| term makes the leading nonlinearity quadratic,
+    docs/ANALYSIS.md) and the first cycle's frequency is the hunting eigenvalue's (0.2 %).
+    """
+    config, branches = nominal
+    hopf = hopf_speed(config)
+    small = [p for p in branches[0].points if p.amplitude_y < 2.5e-3]
+    assert len(small) >= 6
+    v = np.array([p.speed for p in small])
+    a = np.array([p.amplitude_y for p in small])
+    slope, intercept = np.polyfit(v, a, 1)
+    assert abs(-intercept / slope - hopf.speed) < 0.05
+    assert np.abs(slope * v + intercept - a).max() < 0.03 * a.max()
+    assert abs(1.0 / small[0].period / hopf.frequency - 1.0) < 2e-3
+
+
+def test_multipliers_trivial_and_stability_along_the_branch(nominal):
+    """The trivial multiplier is 1 within 1e-4 off the flange and 1e-2 on it (difference
+    quotients across the flange kink); the seed's wheelset has one stable branch, no
+    folds, period doublings or tori, and the flange onset located between the points.
+    """
+    _, branches = nominal
+    (main,) = branches
+    assert main.success and main.points[-1].speed >= 60.0
+    for p in main.points:
+        assert abs(p.trivial - 1.0) < (1e-2 if p.flange else 1e-4), (p.speed, p.trivial)
+        assert p.stable
+    summary = summarise(branches)
+    assert summary["hopf_type"] == "supercritical"
+    assert summary["fold_speeds_mps"] == summary["period_doubling_speeds_mps"] == []
+    onset = summary["flange_onset_speed_mps"]
+    below = max(p.speed for p in main.points if not p.flange)
+    above = min(p.speed for p in main.points if p.flange)
+    assert below < onset < above and 50.0 < onset < 52.0
+
+
+def test_halved_time_step_and_arclength_step_move_the_special_points_little(nominal):
+    """Halving the RK4 step and, separately, the largest arclength step moves the Hopf and
+    flange-onset speeds by less than 0.01 m/s.
+    """
+    config, branches = nominal
+    reference = summarise(branches)
+    finer = summarise(continue_case(config.replace(time_step=config.operating.time_step / 2),
+                                    30.0, 55.0))
+    shorter = summarise(continue_case(config, 30.0, 55.0, step_max=0.25))
+    for other in (finer, shorter):
+        for key in ("hopf_speed_mps", "flange_onset_speed_mps"):
+            assert abs(other[key] - reference[key]) < 0.01, (key, other[key], reference[key])
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("model,contact,load,speed", [
+    ("2dof", "dcc", 120000.0, 48.0), ("3dof", "scc", 18000.0, 54.0)])
+def test_the_brute_force_period_doubling_claims_are_stable_period_one(model, contact, load,
+                                                                      speed):
+    """paper-figures' isolated two-peak points (2DOF DCC 120 kN at 48 m/s, 3DOF SCC 18 kN
+    at 54 m/s) lie on a stable period-1 branch with no real multiplier near -1.
+    """
+    branches = continue_case(seed(model=model, contact=contact, axle_load=load), 30.0,
+                             speed + 2.0)
+    summary = summarise(branches)
+    assert summary["period_doubling_speeds_mps"] == []
+    for p in branches[0].points:
+        if abs(p.speed - speed) < 1.5:
+            real = p.multipliers[np.abs(p.multipliers.imag) < 1e-7].real
+            assert p.stable and np.all(real > -0.5), (p.speed, p.multipliers)
+
+
+def test_cli_writes_json_csv_plot_and_a_table(tmp_path, capsys):
+    code = cli.main(["continuation", "--model", "2dof", "--contact", "scc", "--axle-loads",
+                     "0", "--speed-max", "52", "--no-progress", "--json",
+                     str(tmp_path / "c.json"), "--csv", str(tmp_path / "c.csv"), "--plot",
+                     str(tmp_path / "c.png")])
+    assert code == 0
+    text = capsys.readouterr().out
+    assert "hopf" in text and "flange_onset" in text and "supercritical" in text
+    (case,) = json.loads((tmp_path / "c.json").read_text())
+    assert case["hopf_type"] == "supercritical" and case["axle_load_n"] == 0.0
+    point = case["branches"][0]["points"][3]
+    assert set(point) == {"speed_mps", "period_s", "frequency_hz", "amplitude_y_m",
+                          "amplitude_yaw_rad", "multipliers", "trivial_multiplier", "stable",
+                          "flange_contact"}
+    assert len(point["multipliers"]) == 3  # 2dof: four reduced states, one trivial
+    rows = (tmp_path / "c.csv").read_text().splitlines()
+    assert len(rows) == 1 + len(case["branches"][0]["points"])
+    assert (tmp_path / "c.png").read_bytes()[:4] == b"\x89PNG"
+
+
+@pytest.mark.parametrize("argv,needle", [
+    (["--speed-min", "50", "--speed-max", "40"], "--speed-max 40 is below --speed-min 50"),
+    (["--set", "track_irregularity=erri_low"], "perfect track"),
+    (["--speed-max", "40"], "above the speed range's end"),
+])
+def test_cli_bad_requests_are_named(argv, needle, capsys):
+    code = cli.main(["continuation", "--model", "2dof", "--contact", "scc", "--no-progress",
+                     *argv])
+    captured = capsys.readouterr()
+    assert code in (1, 2)
+    assert needle in captured.err + captured.out
