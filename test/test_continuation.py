@@ -11,7 +11,7 @@ import pytest
 from scipy.integrate import solve_ivp
 
 from hunting_ros import cli
-from hunting_ros.analysis.continuation import continue_case, summarise
+from hunting_ros.analysis.continuation import Continuation, continue_case, summarise
 from hunting_ros.model import load_config, simulate
 from hunting_ros.model.equations import deriv
 from hunting_ros.model.layout import N_OUT, N_STATE, State
@@ -222,11 +222,141 @@ def test_cli_writes_json_csv_plot_and_a_table(tmp_path, capsys):
 @pytest.mark.parametrize("argv,needle", [
     (["--speed-min", "50", "--speed-max", "40"], "--speed-max 40 is below --speed-min 50"),
     (["--set", "track_irregularity=erri_low"], "perfect track"),
-    (["--speed-max", "40"], "above the speed range's end"),
 ])
 def test_cli_bad_requests_are_named(argv, needle, capsys):
     code = cli.main(["continuation", "--model", "2dof", "--contact", "scc", "--no-progress",
                      *argv])
     captured = capsys.readouterr()
-    assert code in (1, 2)
-    assert needle in captured.err + captured.out
+    assert code == 2
+    assert needle in captured.err
+
+
+def test_cli_a_hopf_point_beyond_the_range_is_a_result_not_a_failure(capsys):
+    code = cli.main(["continuation", "--model", "2dof", "--contact", "scc", "--no-progress",
+                     "--speed-max", "40"])
+    assert code == 0
+    assert "the Hopf point (46.26 m/s) is above the speed range's end" in capsys.readouterr().out
+
+
+class Rossler:
+    """x' = -y - z, y' = x + a y, z' = b + z (x - c), a = b = 0.2, c in the role of the speed:
+    a textbook period-doubling cascade (first doubling at c = 2.832, e.g. Barrio et al.
+    2009, or any direct simulation, as below). Fixed-step RK4, phase condition y = 0.
+    """
+
+    n, y, vy, yaw = 3, 0, 1, 2
+    scales = np.ones(3)
+    period_scale = speed_scale = 1.0
+    delta = max_amplitude = math.inf
+    dt = 0.01
+
+    @staticmethod
+    def steps(s, c, h, count):
+        x, y, z = s
+        a = b = 0.2
+
+        def f(x, y, z):
+            return -y - z, x + a * y, b + z * (x - c)
+        for _ in range(count):
+            k1 = f(x, y, z)
+            k2 = f(x + 0.5 * h * k1[0], y + 0.5 * h * k1[1], z + 0.5 * h * k1[2])
+            k3 = f(x + 0.5 * h * k2[0], y + 0.5 * h * k2[1], z + 0.5 * h * k2[2])
+            k4 = f(x + h * k3[0], y + h * k3[1], z + h * k3[2])
+            x += h / 6 * (k1[0] + 2 * k2[0] + 2 * k3[0] + k4[0])
+            y += h / 6 * (k1[1] + 2 * k2[1] + 2 * k3[1] + k4[1])
+            z += h / 6 * (k1[2] + 2 * k2[2] + 2 * k3[2] + k4[2])
+        return np.array([x, y, z])
+
+    def __call__(self, u, period, c):
+        count = max(1, math.ceil(period / self.dt))
+        return self.steps(u, c, period / count, count)
+
+    def orbit(self, u, period, c, samples=200):
+        count = max(samples, math.ceil(period / self.dt))
+        count += -count % samples
+        out, s = np.empty((samples, 3)), np.asarray(u, float)
+        for k in range(samples):
+            out[k] = s
+            s = self.steps(s, c, period / count, count // samples)
+        return out
+
+    def section_values(self, c, transient=3000.0, crossings=8):
+        """X at successive downward crossings of y = 0 after a long run."""
+        s = self.steps(np.array([1.0, 1.0, 0.0]), c, self.dt, int(transient / self.dt))
+        found = []
+        while len(found) < crossings:
+            nxt = self.steps(s, c, self.dt, 1)
+            if s[1] > 0 >= nxt[1]:
+                w = s[1] / (s[1] - nxt[1])
+                found.append((1 - w) * s[0] + w * nxt[0])
+            s = nxt
+        return np.array(found), s
+
+
+@pytest.mark.slow
+def test_period_doubling_is_located_and_the_period_two_branch_followed():
+    """On the Rossler system the first period doubling is located at c = 2.832 (within
+    0.005), the period-1 cycle beyond it has a real multiplier below -1, and the period-2
+    branch started from it is stable at c = 3.2 with the two section values a direct run
+    settles on (1e-3), its period twice the period-1 cycle's (1 %).
+    """
+    flow = Rossler()
+    values, state = flow.section_values(2.5, transient=600.0, crossings=1)
+    cont = Continuation(None, 2.4, 3.3, flow=flow, step_max=0.2)
+    first = cont.start_from(state, 5.75, 2.5)
+    assert first is not None and first.stable
+    main = cont.follow(first, "period 1")
+    (pd,) = [s for s in main.specials if s.kind == "period_doubling"]
+    assert abs(pd.speed - 2.832) < 0.005, pd
+    beyond = [p for p in main.points if p.speed > 2.9]
+    assert beyond and all(not p.stable and p.multipliers.real.min() < -1.0 for p in beyond)
+    start = cont.period_two_start(pd, near(main, pd.speed))
+    assert start is not None
+    two = cont.follow(start, "period 2", 2)
+    point = near(two, 3.2)
+    assert point.stable and abs(point.period / near(main, point.speed).period - 2) < 0.02
+    direct, _ = flow.section_values(point.speed)
+    assert abs(direct[0] - direct[1]) > 0.1, "the direct run is not period 2"
+    orbit = flow.orbit(point.state, point.period, point.speed, samples=4000)
+    x, y = orbit[:, 0], orbit[:, 1]
+    k = np.nonzero((y[:-1] > 0) & (y[1:] <= 0))[0]
+    cycle = [point.state[0], *(x[k] + (x[k + 1] - x[k]) * y[k] / (y[k] - y[k + 1]))]
+    assert len(cycle) == 2, cycle  # the start on the section, one more crossing
+    for value in cycle:
+        assert np.abs(direct - value).min() < 1e-3, (direct, cycle)
+
+
+@pytest.mark.slow
+def test_saturated_3dof_folds_and_the_bistability_they_imply():
+    """3DOF SCC 0 kN with Shen-Hedrick-Elkins at mu = 0.15: the branch folds back at
+    51.76 m/s and forward again at 50.13, below its own Hopf speed (51.66; the linear-law
+    linearisation says 46.70, MODEL.md 11). Between the folds the ordinary stepper from the
+    unstable cycle shrunk by 20 % decays and from it enlarged by 20 % grows to the stable
+    cycle (2 %): the nonlinear critical speed is the lower fold.
+    """
+    config = seed(model="3dof", contact="scc", axle_load=0.0, creep_law="shen_hedrick_elkins",
+                  friction_coefficient=0.15)
+    branches = continue_case(config, 30.0, 53.0)
+    summary = summarise(branches)
+    assert abs(summary["hopf_speed_mps"] - 51.66) < 0.02
+    low, high = sorted(summary["fold_speeds_mps"])
+    assert abs(high - 51.76) < 0.02 and abs(low - 50.13) < 0.02
+    assert summary["nonlinear_critical_speed_mps"] == low
+    main = branches[0].points
+    unstable = min((p for p in main if not p.stable), key=lambda p: abs(p.speed - 51.0))
+    upper = sorted((p for p in main if p.stable and p.amplitude_y > 1e-3),
+                   key=lambda p: p.speed)  # the stable cycles beyond the lower fold
+    assert low < unstable.speed < high and upper[0].speed < unstable.speed
+    stable_amplitude = np.interp(unstable.speed, [p.speed for p in upper],
+                                 [p.amplitude_y for p in upper])
+    flow = Flow(config)
+    eq = flow.equilibrium(unstable.speed)
+    ends = {}
+    for factor in (0.8, 1.2):
+        s0 = full_state(config, unstable)
+        s0[list(flow.states)] = eq + factor * (unstable.state - eq)
+        run = simulate(config.replace(speed=unstable.speed), 300 * unstable.period, s0)
+        assert run.success, run.message
+        ends[factor] = float(np.abs(run.states[-len(run.t) // 20:, State.Y]).max())
+    assert ends[0.8] < 0.5 * unstable.amplitude_y
+    assert abs(ends[1.2] / stable_amplitude - 1.0) < 0.02, (ends, stable_amplitude)

@@ -32,15 +32,10 @@ from ..model.linear import hopf_speed
 from ..model.params import Config
 from ..model.periodic import Flow
 
-SCALES = {"x": 1e-4, "y": 1e-3, "yaw": 1e-3, "vx": 1e-3, "vy": 1e-2, "vyaw": 1e-2,
-          "vspin": 1e-2}  # reduced coordinates' units of the continuation (m, rad, m/s)
-PERIOD_SCALE = 0.1  # [s]
-SPEED_SCALE = 1.0  # [m/s]
 START_AMPLITUDE = 1e-4  # [m] of y on the first cycle beside the Hopf point
 FD_STEP = 1e-6  # forward-difference step in scaled units
 TOLERANCE = 1e-9  # Newton: residual and step, scaled
 LOCATE_TOL = 0.002  # [m/s] special points located to this
-MAX_AMPLITUDE = 0.03  # [m] a branch stops beyond this lateral amplitude
 
 
 @dataclass
@@ -115,18 +110,16 @@ class Continuation:
     :param progress: called with the speed of each new point
     """
 
-    def __init__(self, config: Config, speed_min: float, speed_max: float,
+    def __init__(self, config: Config | None, speed_min: float, speed_max: float,
                  step: float = 0.05, step_max: float = 0.5, max_points: int = 600,
-                 progress: Callable[[float], None] | None = None) -> None:
-        self.flow = Flow(config)
-        self.config = config
+                 progress: Callable[[float], None] | None = None, flow=None) -> None:
+        self.flow = Flow(config) if flow is None else flow  # any flow as model.periodic's
         self.speed_min, self.speed_max = speed_min, speed_max
         self.step, self.step_max, self.max_points = step, step_max, max_points
         self.progress = progress
-        self.scale = np.array([SCALES[name] for name in self.flow.labels]
-                              + [PERIOD_SCALE, SPEED_SCALE])
+        self.scale = np.concatenate([self.flow.scales, [self.flow.period_scale,
+                                                        self.flow.speed_scale]])
         self.n = self.flow.n
-        self.multiple = 1
 
     # ----- the shooting equations in scaled variables -----
     def _unpack(self, w: np.ndarray) -> tuple[np.ndarray, float, float]:
@@ -186,7 +179,7 @@ class Continuation:
         k = int(np.argmin(np.abs(values - 1.0)))
         orbit = self.flow.orbit(u, period, speed)
         amp_y = float(np.abs(orbit[:, self.flow.y]).max())
-        return CyclePoint(speed, period / self.multiple, u, np.delete(values, k), values[k],
+        return CyclePoint(speed, period, u, np.delete(values, k), values[k],
                           amp_y, float(np.abs(orbit[:, self.flow.yaw]).max()),
                           amp_y > self.flow.delta, tangent)
 
@@ -214,10 +207,22 @@ class Continuation:
         special = SpecialPoint("hopf", hopf, 2 * math.pi / omega, 0.0)
         return self._point(w, jac, tangent), special
 
+    def start_from(self, u: np.ndarray, period: float, speed: float) -> CyclePoint | None:
+        """A cycle at fixed ``speed`` from a guess (a state near the section u[vy] = 0 and
+        the period), with its tangent towards higher speed.
+        """
+        w = np.concatenate([u, [period, speed]]) / self.scale
+        row = np.zeros(self.n + 2)
+        row[-1] = 1.0
+        solved = self._correct(w, lambda v: (v[-1] - w[-1], row))
+        if solved is None:
+            return None
+        w, jac, _ = solved
+        return self._point(w, jac, self._tangent(jac, row))
+
     # ----- following -----
     def follow(self, first: CyclePoint, label: str, multiple: int = 1) -> Branch:
         """Continue from ``first`` (with its tangent) until the speed range ends."""
-        self.multiple = multiple
         points, specials = [first], []
         w = self._pack(first)
         tangent = first.tangent
@@ -244,16 +249,15 @@ class Continuation:
             step = min(self.step_max, step * (1.5 if iterations <= 3 else 0.7))
             if not self.speed_min <= point.speed <= self.speed_max:
                 break
-            if point.amplitude_y > MAX_AMPLITUDE:
-                message = f"amplitude beyond {MAX_AMPLITUDE * 1000:g} mm"
+            if point.amplitude_y > self.flow.max_amplitude:
+                message = f"amplitude beyond {self.flow.max_amplitude:g}"
                 break
         else:
             message = "point budget used"
         return Branch(label, multiple, points, specials, True, message)
 
     def _pack(self, point: CyclePoint) -> np.ndarray:
-        return np.concatenate([point.state, [point.period * self.multiple, point.speed]]) \
-            / self.scale
+        return np.concatenate([point.state, [point.period, point.speed]]) / self.scale
 
     # ----- special points -----
     def _tests(self, point: CyclePoint) -> dict[str, float]:
@@ -310,7 +314,6 @@ class Continuation:
         """The first cycle of the period-2 branch born at a period doubling: the period-1
         cycle there displaced along the eigenvector of the multiplier -1.
         """
-        self.multiple = 1
         w = self._pack(near)
         r, jac = self.jacobian(w)
         monodromy = jac[:self.n, :self.n] + np.eye(self.n)
@@ -318,7 +321,6 @@ class Continuation:
         k = int(np.argmin(np.abs(values + 1.0)))
         direction = np.real(vectors[:, k])
         direction /= np.linalg.norm(direction)
-        self.multiple = 2
         start = w.copy()
         start[self.n] *= 2.0
         offset = 0.2  # scaled units along the eigenvector
@@ -339,11 +341,11 @@ def continue_case(config: Config, speed_min: float, speed_max: float,
                   period_two: bool = True, step_max: float = 0.5,
                   progress: Callable[[float], None] | None = None) -> list[Branch]:
     """The hunting branch from the Hopf point (and period-2 branches born on it)."""
-    found = hopf_speed(config)
-    if found.speed is None:
-        return [Branch("period 1", 1, [], [], False, f"no Hopf point: {found.message}")]
+    found = hopf_speed(config, own_law=True)  # the followed model's own Hopf point
+    if found.speed is None:  # a result (no hunting in the scan), not a failure
+        return [Branch("period 1", 1, [], [], True, f"no Hopf point: {found.message}")]
     if found.speed > speed_max:
-        return [Branch("period 1", 1, [], [], False, f"the Hopf point ({found.speed:.2f} m/s) "
+        return [Branch("period 1", 1, [], [], True, f"the Hopf point ({found.speed:.2f} m/s) "
                        f"is above the speed range's end ({speed_max:g} m/s)")]
     # the branch is followed from the Hopf point even if it lies below the range
     cont = Continuation(config, min(speed_min, found.speed - 1.0), speed_max,
@@ -365,6 +367,10 @@ def continue_case(config: Config, speed_min: float, speed_max: float,
                 continue
             branches.append(cont.follow(start, f"period 2 from {special.speed:.2f} m/s", 2))
     return branches
+
+
+def _round(value: float | None) -> float | None:
+    return None if value is None else round(value, 4)
 
 
 def summarise(branches: Sequence[Branch]) -> dict:
@@ -414,8 +420,12 @@ def run_continuation(flat: dict, model: str, contact: str, axle_load: float,
                         "track_irregularity": "none"})
     branches = continue_case(config, speed_min, speed_max, period_two, progress=progress)
     return {"model": model, "contact": contact, "axle_load_n": axle_load,
+            "creep_law": config.creep.creep_law,
             "speed_min_mps": speed_min, "speed_max_mps": speed_max,
-            "time_step_s": config.operating.time_step, **summarise(branches),
+            "time_step_s": config.operating.time_step,
+            # what `critical-speed` reports (the linear law's linearisation, MODEL.md 11)
+            "linear_critical_speed_mps": _round(hopf_speed(config).speed),
+            **summarise(branches),
             "branches": [b.as_json() for b in branches]}
 
 

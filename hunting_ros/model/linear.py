@@ -23,15 +23,16 @@ REDUCED_2DOF = (State.Y, State.YAW, State.VY, State.VYAW)
 _STEP = 1e-7  # central-difference step on every reduced state (m, rad, m/s, rad/s)
 
 
-def perfect_track(config: Config) -> Config:
+def perfect_track(config: Config, own_law: bool = False) -> Config:
     """``config`` as the linearisation sees it: on the seed's perfect track (only that has
     the centred equilibrium) and with the linear creep law (the saturated laws have its
-    slope at zero creepage: the linear analysis is theirs too, MODEL.md 11).
+    slope at zero creepage, MODEL.md 11), or with its own law if ``own_law`` (the 3dof's
+    centre is not creep-free: its saturated Hopf speed differs, as continuation needs).
     """
     changes = {}
     if config.track.track_irregularity != "none":
         changes["track_irregularity"] = "none"
-    if config.creep.creep_law != "linear":
+    if config.creep.creep_law != "linear" and not own_law:
         changes["creep_law"] = "linear"
     return config.replace(**changes) if changes else config
 
@@ -70,13 +71,14 @@ def equilibrium(config: Config, p: np.ndarray | None = None) -> np.ndarray:
     return state
 
 
-def jacobian(config: Config, speed: float, axle_load: float | None = None
-             ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Jacobian of the reduced system at the centred equilibrium.
+def jacobian(config: Config, speed: float, axle_load: float | None = None,
+             own_law: bool = False) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Jacobian of the reduced system at the centred equilibrium (with the linear creep
+    law unless ``own_law``).
 
     :returns: (A, equilibrium state, outputs at equilibrium)
     """
-    p = pack(perfect_track(config))
+    p = pack(perfect_track(config, own_law))
     p[P.SPEED] = speed
     if axle_load is not None:
         p[P.W_EXT] = axle_load
@@ -135,8 +137,8 @@ class HopfSearch:
     message: str
 
 
-def hopf_speed(config: Config, axle_load: float | None = None, xtol: float = 1e-4
-               ) -> HopfSearch:
+def hopf_speed(config: Config, axle_load: float | None = None, xtol: float = 1e-4,
+               own_law: bool = False) -> HopfSearch:
     """Linear (Hopf) critical speed: a scan of :data:`SCAN_SPEEDS` brackets the first
     crossing of the hunting eigenvalue's real part from negative to positive, Brent's
     method refines it to ``xtol`` [m/s].
@@ -146,23 +148,25 @@ def hopf_speed(config: Config, axle_load: float | None = None, xtol: float = 1e-
     load = config.operating.axle_load if axle_load is None else float(axle_load)
 
     def rate(speed: float) -> float:
-        return hunting_mode(config, speed, load).damping_rate
+        return hunting_mode(config, speed, load, own_law).damping_rate
 
     previous_speed, previous_rate = None, None
     for speed in SCAN_SPEEDS:
         current = rate(float(speed))
         if previous_rate is not None and previous_rate < 0.0 <= current:
             vc = brentq(rate, previous_speed, float(speed), xtol=xtol)
-            return HopfSearch(vc, hunting_mode(config, vc, load).frequency, True, "ok")
+            return HopfSearch(vc, hunting_mode(config, vc, load, own_law).frequency, True,
+                              "ok")
         if previous_rate is None and current >= 0.0:
             return HopfSearch(None, None, False, f"unstable already at {speed:g} m/s")
         previous_speed, previous_rate = float(speed), current
     return HopfSearch(None, None, False, f"stable up to {SCAN_SPEEDS[-1]:g} m/s")
 
 
-def hunting_mode(config: Config, speed: float, axle_load: float | None = None) -> HuntingMode:
+def hunting_mode(config: Config, speed: float, axle_load: float | None = None,
+                 own_law: bool = False) -> HuntingMode:
     """Eigenvalues of the linearised model and its hunting (least stable oscillatory) mode."""
-    jac, _, _ = jacobian(config, speed, axle_load)
+    jac, _, _ = jacobian(config, speed, axle_load, own_law)
     eig = np.linalg.eigvals(jac)
     oscillatory = eig[np.abs(eig.imag) > 1e-6]
     if oscillatory.size == 0:

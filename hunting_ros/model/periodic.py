@@ -20,12 +20,26 @@ from .layout import N_OUT, N_STATE, Out, P, State
 from .linear import equilibrium, jacobian, reduced_states
 from .params import Config
 
+# the continuation's units of the reduced coordinates (m, rad, m/s, rad/s) and of T and V
+SCALES = {"x": 1e-4, "y": 1e-3, "yaw": 1e-3, "vx": 1e-3, "vy": 1e-2, "vyaw": 1e-2,
+          "vspin": 1e-2}
+
 
 class Flow:
     """Phi(u, T, V): the reduced state after a time T at speed V.
 
+    What the continuation needs of a flow (``analysis/continuation.py`` follows any object
+    with these): ``n``, ``scales`` (n), ``period_scale``, ``speed_scale``, the indices
+    ``y`` (amplitude measure), ``yaw`` and ``vy`` (phase condition u[vy] = 0), ``delta``
+    (flange clearance, inf for none), ``max_amplitude``, ``__call__``, ``orbit``, ``equilibrium`` and
+    ``hopf_mode``.
+
     :param config: the wheelset (its track is ignored: the perfect one is used)
     """
+
+    period_scale = 0.1  # [s]
+    speed_scale = 1.0  # [m/s]
+    max_amplitude = 0.03  # [m] of y: a branch is not followed beyond
 
     def __init__(self, config: Config) -> None:
         if config.track.track_irregularity != "none":
@@ -41,6 +55,7 @@ class Flow:
         self.y = self.states.index(State.Y)
         self.yaw = self.states.index(State.YAW)
         self.vy = self.states.index(State.VY)
+        self.scales = np.array([SCALES[name] for name in self.labels])
         self._work = np.zeros((5, N_STATE))
         self._out = np.zeros(N_OUT)
 
@@ -94,9 +109,9 @@ class Flow:
 
     def hopf_mode(self, speed: float) -> tuple[np.ndarray, float]:
         """Eigenvector (complex, reduced) and angular frequency of the least stable
-        oscillatory mode of the linearisation at ``speed``.
+        oscillatory mode of the linearisation at ``speed`` (with the config's creep law).
         """
-        matrix, _, _ = jacobian(self.config, speed)
+        matrix, _, _ = jacobian(self.config, speed, own_law=True)
         values, vectors = np.linalg.eig(matrix)
         oscillatory = np.nonzero(np.abs(values.imag) > 1e-6)[0]
         k = oscillatory[np.argmax(values[oscillatory].real)]
