@@ -319,14 +319,21 @@ def _cmd_paper_figures(args: argparse.Namespace) -> int:
     from .analysis.paper import paper_figures
 
     config = _config(args, time_step=args.time_step)
-    bar = _Progress("paper-figures", not args.no_progress)
+    if args.method != "brute-force" and _track_asked(args):
+        raise ParameterError("continuation follows periodic orbits of the seed's perfect "
+                             "track; drop the --set track_... override")
+    bar = _Progress("paper-figures", not args.no_progress,
+                    unit="m/s" if args.method == "continuation" else "run")
     try:
         results = paper_figures(args.outdir, config, args.jobs, args.scheduler,
-                                args.duration, progress=bar, keep_track=_track_asked(args))
+                                args.duration, progress=bar, keep_track=_track_asked(args),
+                                method=args.method)
     finally:
         bar.close()
     for r in results:
         print(_summary_line(r))
+    if args.method != "brute-force":
+        print((Path(args.outdir) / "continuation.md").read_text(), end="")
     print(f"figures and tables in {args.outdir}")
     return 0
 
@@ -586,6 +593,10 @@ def build_parser() -> argparse.ArgumentParser:
         "drawn as seed Figs. 6-12, phase portraits at 55 m/s (seed Fig. 13), and "
         "critical_speeds.json / .md.")
     pf.add_argument("outdir", help="folder for the PNG, JSON and Markdown files")
+    pf.add_argument("--method", choices=("brute-force", "continuation", "both"),
+                    default="brute-force", help="brute-force sweep (the paper's method, "
+                    "default), limit-cycle continuation (continuation_*.png, .json, .md), "
+                    "or both with the sweep overlaid on the branches")
     _add_run_flags(pf)
     pf.add_argument("--time-step", type=_positive, default=0.001, metavar="S",
                     help="integration step [s] (default 0.001; halving it moves the critical "

@@ -360,3 +360,28 @@ def test_saturated_3dof_folds_and_the_bistability_they_imply():
         ends[factor] = float(np.abs(run.states[-len(run.t) // 20:, State.Y]).max())
     assert ends[0.8] < 0.5 * unstable.amplitude_y
     assert abs(ends[1.2] / stable_amplitude - 1.0) < 0.02, (ends, stable_amplitude)
+
+
+def test_sweep_both_methods_overlays_and_keeps_both_results(tmp_path, capsys):
+    """``sweep --method both``: the sweep's JSON objects each carry their continuation, the
+    CSV of the sweep and a second one of the cycles, and one plot; ``continuation
+    --sweep-json`` overlays a saved sweep the same way.
+    """
+    common = ["--model", "2dof", "--contact", "scc", "--axle-loads", "0", "--speed-min", "45",
+              "--speed-max", "48", "--no-progress"]
+    code = cli.main(["sweep", *common, "--speed-step", "1", "--duration", "6", "--jobs", "1",
+                     "--no-ramp", "--method", "both", "--json", str(tmp_path / "s.json"),
+                     "--csv", str(tmp_path / "s.csv"), "--plot", str(tmp_path / "s.png")])
+    assert code == 0
+    (case,) = json.loads((tmp_path / "s.json").read_text())
+    assert len(case["points"]) == 8  # 4 speeds x 2 disturbances
+    assert case["continuation"]["hopf_type"] == "supercritical"
+    assert (tmp_path / "s_continuation.csv").read_text().count("\n") == 1 + len(
+        case["continuation"]["branches"][0]["points"])
+    assert (tmp_path / "s.csv").read_text().count("\n") >= 1 + 8  # and refined points
+    code = cli.main(["continuation", *common, "--sweep-json", str(tmp_path / "s.json"),
+                     "--plot", str(tmp_path / "c.png")])
+    assert code == 0 and (tmp_path / "c.png").stat().st_size > 10000
+    (tmp_path / "bad.json").write_text('{"not": "a sweep"}')
+    assert cli.main(["continuation", *common, "--sweep-json", str(tmp_path / "bad.json")]) == 2
+    assert "not a hunting sweep JSON file" in capsys.readouterr().err

@@ -13,7 +13,7 @@ from pathlib import Path
 
 from ..model.params import Config, to_flat
 from .critical_speed import PAPER_LOADS
-from .plots import bifurcation_figure, phase_portrait_figure
+from .plots import bifurcation_figure, continuation_figure, phase_portrait_figure
 from .sweep import Case, CaseResult, run_portrait, run_tasks, speed_grid, sweep
 
 PORTRAIT_SPEED = 55.0  # [m/s] seed Fig. 13
@@ -37,19 +37,70 @@ def critical_speed_markdown(results: list[CaseResult]) -> str:
     return "\n".join(lines)
 
 
+def continuation_markdown(results: list[dict]) -> str:
+    """Markdown table of the continuation's speeds of every case."""
+    def f(v):
+        return "-" if v is None else f"{v:.2f}"
+
+    def fs(values):
+        return ", ".join(f"{v:.2f}" for v in values) or "-"
+    lines = ["| model | contact | axle load [kN] | Hopf [m/s] | Hopf type | nonlinear [m/s] | "
+             "flange onset [m/s] | folds [m/s] | period doubling [m/s] | torus [m/s] |",
+             "|---|---|---:|---:|---|---:|---:|---:|---:|---:|"]
+    for c in results:
+        lines.append(
+            f"| {c['model']} | {c['contact']} | {c['axle_load_n'] / 1000:g} | "
+            f"{f(c['hopf_speed_mps'])} | {c['hopf_type'] or '-'} | "
+            f"{f(c['nonlinear_critical_speed_mps'])} | {f(c['flange_onset_speed_mps'])} | "
+            f"{fs(c['fold_speeds_mps'])} | {fs(c['period_doubling_speeds_mps'])} | "
+            f"{fs(c['torus_speeds_mps'])} |")
+    return "\n".join(lines)
+
+
+def continuation_figures(outdir: str | Path, config: Config, jobs: int = 1,
+                         scheduler: str | None = None, sweeps: list[CaseResult] = (),
+                         progress: Callable[[float, float], None] | None = None,
+                         speed_min: float = 10.0, speed_max: float = 60.0) -> list[dict]:
+    """Continuation of the 12 cases: one diagram per model x contact (three loads, the
+    sweep's points overlaid when given), continuation.json and continuation.md.
+    """
+    from .continuation import continuation_cases
+
+    out = Path(outdir)
+    out.mkdir(parents=True, exist_ok=True)
+    cases = [(m, c, w) for m in ("2dof", "3dof") for c in ("scc", "dcc") for w in PAPER_LOADS]
+    results = continuation_cases(cases, config, speed_min, speed_max, jobs, scheduler,
+                                 progress=progress)
+    for model in ("2dof", "3dof"):
+        for contact in ("scc", "dcc"):
+            continuation_figure([r for r in results if (r["model"], r["contact"]) ==
+                                 (model, contact)],
+                                out / f"continuation_{model}_{contact}.png",
+                                delta=config.wheelset.delta, sweeps=sweeps,
+                                title=f"{model.upper()} {contact.upper()}, axle loads 0, 18, "
+                                "120 kN")
+    (out / "continuation.json").write_text(json.dumps(results))
+    (out / "continuation.md").write_text(continuation_markdown(results) + "\n")
+    return results
+
+
 def paper_figures(outdir: str | Path, config: Config | None = None, jobs: int = 1,
                   scheduler: str | None = None, duration: float = 20.0,
                   speeds: list[float] | None = None,
                   progress: Callable[[int, int], None] | None = None,
-                  keep_track: bool = False) -> list[CaseResult]:
+                  keep_track: bool = False, method: str = "brute-force") -> list[CaseResult]:
     """Sweep all 12 cases and write the figures and tables into ``outdir`` (on the seed's
-    perfect track unless ``keep_track``).
+    perfect track unless ``keep_track``); ``method`` ``both`` adds the continuation's
+    diagrams with the sweep overlaid, ``continuation`` writes those alone.
     """
     out = Path(outdir)
     out.mkdir(parents=True, exist_ok=True)
     config = config or Config()
     if not keep_track:
         config = config.replace(track_irregularity="none")
+    if method == "continuation":
+        continuation_figures(out, config, jobs, scheduler, progress=progress)
+        return []
     speeds = speeds or speed_grid(10.0, 60.0, 1.0)
     cases = [Case(m, c, w) for m in ("2dof", "3dof") for c in ("scc", "dcc")
              for w in PAPER_LOADS]
@@ -83,4 +134,6 @@ def paper_figures(outdir: str | Path, config: Config | None = None, jobs: int = 
     (out / "critical_speeds.json").write_text(json.dumps(summary, indent=1))
     (out / "critical_speeds.md").write_text(critical_speed_markdown(results) + "\n")
     (out / "sweep.json").write_text(json.dumps([r.as_json() for r in results]))
+    if method == "both":
+        continuation_figures(out, config, jobs, scheduler, sweeps=results)
     return results

@@ -31,8 +31,8 @@ class Flow:
     What the continuation needs of a flow (``analysis/continuation.py`` follows any object
     with these): ``n``, ``scales`` (n), ``period_scale``, ``speed_scale``, the indices
     ``y`` (amplitude measure), ``yaw`` and ``vy`` (phase condition u[vy] = 0), ``delta``
-    (flange clearance, inf for none), ``max_amplitude``, ``__call__``, ``orbit``, ``equilibrium`` and
-    ``hopf_mode``.
+    (flange clearance, inf for none), ``max_amplitude``, ``__call__``, ``orbit``,
+    ``equilibrium`` and ``hopf_mode``.
 
     :param config: the wheelset (its track is ignored: the perfect one is used)
     """
