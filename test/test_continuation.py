@@ -66,8 +66,10 @@ def radau_crossings(config, s0, speed, duration):
 @pytest.mark.parametrize("speed", [48.0, 55.0], ids=["free", "flange"])
 def test_a_second_integrator_stays_on_the_computed_cycle(nominal, speed):
     """Radau from the computed cycle, 25 periods: the period (mean section interval) within
-    0.05 % and max |y| over the last two periods within 0.1 % of the continuation's.
-    Measured when written: 5e-7 / 3e-6 relative (48 m/s), 3e-5 / 2e-5 (55 m/s, flange).
+    1e-6 and max |y| over the last two periods within 1e-5 of the continuation's (the
+    issue asks 5e-4 and 1e-3).
+    Measured when written: 3e-11 / 1.4e-9 relative (48 m/s), 3.5e-8 / 7.4e-7 (55 m/s,
+    flange).
     """
     config, branches = nominal
     point = near(branches[0], speed)
@@ -77,10 +79,10 @@ def test_a_second_integrator_stays_on_the_computed_cycle(nominal, speed):
                                  point.speed, periods * point.period * 1.02)
     assert len(times) >= periods, f"only {len(times)} section crossings in {periods} periods"
     period = float(np.mean(np.diff(times[-10:])))
-    assert abs(period / point.period - 1.0) < 5e-4, (period, point.period)
+    assert abs(period / point.period - 1.0) < 1e-6, (period, point.period)  # asked: 5e-4
     t = np.linspace(times[-3], times[-1], 4000)
     amplitude = float(np.abs(sol.sol(t)[State.Y]).max())
-    assert abs(amplitude / point.amplitude_y - 1.0) < 1e-3, (amplitude, point.amplitude_y)
+    assert abs(amplitude / point.amplitude_y - 1.0) < 1e-5, (amplitude, point.amplitude_y)  # 1e-3
 
 
 def peak_errors(result, amplitude):

@@ -312,6 +312,9 @@ def test_error_holds_until_reset():
         probe = Probe(ctx, TOPICS)
         reset = probe.node.create_client(Trigger, "reset")
         ex = make_executor(ctx, sim, probe.node)
+        # discovery first: once, on a loaded machine, the service was not ready 30 s after
+        # the hold while the unthrottled node spun; the hold comes within a second anyway
+        wait_for(ex, reset.service_is_ready, "the reset service", 60.0)
         wait_for(ex, lambda: probe.last("/diagnostics") is not None
                  and probe.last("/diagnostics").status[0].level == DiagnosticStatus.ERROR,
                  "an ERROR on /diagnostics", 120.0)
@@ -319,7 +322,6 @@ def test_error_holds_until_reset():
         frozen, ticks = sim.sim_time, sim.counters["ticks"]
         wait_for(ex, lambda: sim.counters["ticks"] > ticks + 20, "20 timer ticks while held")
         assert sim.sim_time == frozen
-        wait_for(ex, reset.service_is_ready, "the reset service")
         future = reset.call_async(Trigger.Request())
         wait_for(ex, future.done, "the reset answer")
         assert future.result().success

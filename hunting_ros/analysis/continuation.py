@@ -421,6 +421,7 @@ def run_continuation(flat: dict, model: str, contact: str, axle_load: float,
     branches = continue_case(config, speed_min, speed_max, period_two, progress=progress)
     return {"model": model, "contact": contact, "axle_load_n": axle_load,
             "creep_law": config.creep.creep_law,
+            "friction_coefficient": config.creep.friction_coefficient,
             "speed_min_mps": speed_min, "speed_max_mps": speed_max,
             "time_step_s": config.operating.time_step,
             # what `critical-speed` reports (the linear law's linearisation, MODEL.md 11)

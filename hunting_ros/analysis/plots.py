@@ -139,12 +139,20 @@ def continuation_figure(cases: Sequence[dict], path: str | Path, title: str = ""
     speeds_all = [c["speed_min_mps"] for c in cases] + [c["speed_max_mps"] for c in cases]
     by_case = {(r.case.model, r.case.contact, r.case.axle_load): r for r in sweeps}
     kinds_seen: set[str] = set()
+    mixed_laws = len({c.get("creep_law", "linear") for c in cases}) > 1
     for colour, case in zip(_COLOURS * 3, cases):
         label = f"{case['model']} {case['contact']} {case['axle_load_n'] / 1000:g} kN"
+        if case.get("creep_law", "linear") != "linear":
+            label += f", {case['creep_law']} mu {case['friction_coefficient']:g}"
+        elif mixed_laws:
+            label += ", linear creep (seed)"
         hopf = case["hopf_speed_mps"]
         if hopf is not None:
             amp.plot([min(speeds_all), hopf], [0, 0], "-", color=colour, lw=1.5)
             amp.plot([hopf, max(speeds_all)], [0, 0], "--", color=colour, lw=1.0)
+        else:  # stable equilibrium over the whole range: say so in the legend
+            amp.plot([min(speeds_all), max(speeds_all)], [0, 0], "-", color=colour, lw=1.5,
+                     label=f"{label}: no Hopf point in range")
         for b, branch in enumerate(case["branches"]):
             pts = [p for p in branch["points"]
                    if case["speed_min_mps"] <= p["speed_mps"] <= case["speed_max_mps"]]
@@ -187,7 +195,7 @@ def continuation_figure(cases: Sequence[dict], path: str | Path, title: str = ""
     mult.set_xlabel("forward speed V [m/s]")
     for ax in axes:
         ax.grid(alpha=0.3)
-    overlay = "; dots: brute-force sweep (filled small, open large disturbance)" if sweeps \
+    overlay = "\ndots: brute-force sweep (filled small, open large disturbance)" if sweeps \
         else ""
     fig.suptitle((title + "\n" if title else "") + "continuation: stable solid, unstable "
                  "dashed (equilibrium at y = 0)" + overlay, fontsize=10)
