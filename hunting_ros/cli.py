@@ -139,7 +139,7 @@ class _Progress:
         if self.bar is None:
             from tqdm import tqdm
             self.bar = tqdm(total=total, desc=self.desc, unit=self.unit, file=sys.stderr,
-                            bar_format=None if self.unit == "run" else
+                            bar_format=None if self.unit != "m/s" else
                             "{desc}: {percentage:3.0f}%|{bar}| {n:.1f}/{total:.1f} {unit} "
                             "[{elapsed}<{remaining}]")
         if self.bar.total != total:
@@ -338,6 +338,62 @@ def _cmd_paper_figures(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_map(args: argparse.Namespace) -> int:
+    import numpy as np
+
+    from .analysis.maps import parse_axis, speed_grid_of, stability_map
+    from .analysis.plots import map_figure
+
+    if _track_asked(args):
+        raise ParameterError("a map is of the seed's perfect track; drop the --set track_... "
+                             "override")
+    if not args.vary:
+        raise ParameterError("give one or two --vary NAME=LOW:HIGH:COUNT")
+    axes = [parse_axis(text) for text in args.vary]
+    config = _config(args)
+    cache = None if args.no_cache else (args.cache or "default")
+    bar = _Progress("map", not args.no_progress, unit="point")
+    try:
+        result = stability_map(config, args.model, args.contact, axes, args.nonlinear,
+                               args.speed_min, args.speed_max, args.jobs, args.scheduler,
+                               cache, bar)
+    finally:
+        bar.close()
+    linear = speed_grid_of(result)
+    nominal = result["nominal"]
+    found = linear[np.isfinite(linear)]
+    shape = " x ".join(f"{len(a.values)} {a.name}" for a in axes)
+    print(f"{args.model} {args.contact} map over {shape}: linear critical speed "
+          + (f"{found.min():.2f} to {found.max():.2f} m/s" if found.size else "none found")
+          + f" ({linear.size - found.size} points without); nominal "
+          f"{nominal['linear_critical_speed_mps']} m/s")
+    if args.nonlinear != "none":
+        nl = speed_grid_of(result, "nonlinear_critical_speed_mps")
+        ok = nl[np.isfinite(nl)]
+        print(f"  nonlinear ({args.nonlinear}): "
+              + (f"{ok.min():.2f} to {ok.max():.2f} m/s" if ok.size else "none found")
+              + f"; nominal {nominal.get('nonlinear_critical_speed_mps')} m/s")
+    if result["cache"]:
+        print(f"  points kept in {result['cache']} (a rerun of the same request resumes)")
+    if args.json:
+        Path(args.json).write_text(json.dumps(result, indent=1))
+    if args.csv:
+        import csv
+
+        with open(args.csv, "w", newline="") as handle:
+            writer = csv.writer(handle)
+            names = [a.name for a in axes]
+            keys = ["linear_critical_speed_mps", "hunting_frequency_hz"] + (
+                ["nonlinear_critical_speed_mps"] if args.nonlinear != "none" else [])
+            writer.writerow(names + keys)
+            for point in result["points"]:
+                writer.writerow([point["values"][n] for n in names]
+                                + [point.get(k) for k in keys])
+    if args.plot:
+        map_figure(result, args.plot)
+    return 0
+
+
 def _cmd_info(args: argparse.Namespace) -> int:
     from .recording.reader import info
 
@@ -493,8 +549,29 @@ def _add_run_flags(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--duration", type=_positive, default=20.0, metavar="S",
                         help="simulated seconds per point (default 20; unconverged runs are "
                         "extended up to 4x)")
-    parser.add_argument("--jobs", type=_jobs, default=os.cpu_count() or 1, metavar="N",
-                        help="local worker processes (default: all cores)")
+    _add_work_flags(parser)
+
+
+def _add_case_flags(parser: argparse.ArgumentParser, speed_min: float) -> None:
+    """--model, --contact, --axle-loads (comma lists: every combination) and the speeds."""
+    parser.add_argument("--model", type=_csv_list("model", _choice(MODELS)),
+                        default=["3dof"], help="comma list of 2dof, 3dof (default 3dof)")
+    parser.add_argument("--contact", type=_csv_list("contact", _choice(CONTACTS)),
+                        default=["dcc"], help="comma list of scc, dcc (default dcc)")
+    parser.add_argument("--axle-loads", type=_csv_list("axle load", lambda v: check(
+        "axle_load", float(v))), default=[0.0], metavar="N,N",
+        help="comma list of axle loads [N]")
+    parser.add_argument("--speed-min", type=_positive, default=speed_min,
+                        help=f"[m/s] (default {speed_min:g})")
+    parser.add_argument("--speed-max", type=_positive, default=60.0,
+                        help="[m/s] (default 60)")
+
+
+def _add_work_flags(parser: argparse.ArgumentParser, jobs: int | None = None,
+                    jobs_help: str = "local worker processes (default: all cores)") -> None:
+    """--jobs, --scheduler, --config, --no-progress and --set."""
+    parser.add_argument("--jobs", type=_jobs, default=jobs or os.cpu_count() or 1,
+                        metavar="N", help=jobs_help)
     parser.add_argument("--scheduler", metavar="ADDRESS",
                         help="run on a Dask distributed scheduler, e.g. tcp://host:8786")
     parser.add_argument("--config", metavar="FILE", help="parameter file (default "
@@ -532,14 +609,7 @@ def build_parser() -> argparse.ArgumentParser:
         "and a large disturbance; report the steady amplitude, Poincare peaks, frequency and "
         "flange contact per point, and the linear, nonlinear (brute force and one-run ramp) "
         "and flange-onset critical speeds per case (docs/ANALYSIS.md).")
-    sw.add_argument("--model", type=_csv_list("model", _choice(MODELS)), default=["3dof"],
-                    help="comma list of 2dof, 3dof (default 3dof)")
-    sw.add_argument("--contact", type=_csv_list("contact", _choice(CONTACTS)),
-                    default=["dcc"], help="comma list of scc, dcc (default dcc)")
-    sw.add_argument("--axle-loads", type=_csv_list("axle load", lambda v: check(
-        "axle_load", float(v))), default=[0.0], metavar="N,N", help="comma list of axle loads [N]")
-    sw.add_argument("--speed-min", type=_positive, default=10.0, help="[m/s] (default 10)")
-    sw.add_argument("--speed-max", type=_positive, default=60.0, help="[m/s] (default 60)")
+    _add_case_flags(sw, speed_min=10.0)
     sw.add_argument("--speed-step", type=_positive, default=1.0, help="[m/s] (default 1)")
     _add_run_flags(sw)
     sw.add_argument("--json", metavar="FILE", help="write all cases and points as JSON")
@@ -561,22 +631,9 @@ def build_parser() -> argparse.ArgumentParser:
         "multipliers of every cycle; locate folds, period doubling (and follow the period-2 "
         "branch), torus bifurcations and the flange onset to 0.01 m/s. Seed's perfect "
         "track (docs/ANALYSIS.md).")
-    co.add_argument("--model", type=_csv_list("model", _choice(MODELS)), default=["3dof"],
-                    help="comma list of 2dof, 3dof (default 3dof)")
-    co.add_argument("--contact", type=_csv_list("contact", _choice(CONTACTS)),
-                    default=["dcc"], help="comma list of scc, dcc (default dcc)")
-    co.add_argument("--axle-loads", type=_csv_list("axle load", lambda v: check(
-        "axle_load", float(v))), default=[0.0], metavar="N,N", help="comma list of axle loads [N]")
-    co.add_argument("--speed-min", type=_positive, default=30.0, help="[m/s] (default 30)")
-    co.add_argument("--speed-max", type=_positive, default=60.0, help="[m/s] (default 60)")
-    co.add_argument("--jobs", type=_jobs, default=1, metavar="N",
-                    help="local worker processes over cases (default 1: a progress bar in "
-                    "m/s along each branch)")
-    co.add_argument("--scheduler", metavar="ADDRESS",
-                    help="run the cases on a Dask distributed scheduler, e.g. tcp://host:8786")
-    co.add_argument("--config", metavar="FILE", help="parameter file (default "
-                    "config/wheelset.yaml)")
-    co.add_argument("--no-progress", action="store_true", help="no progress bar")
+    _add_case_flags(co, speed_min=30.0)
+    _add_work_flags(co, 1, "local worker processes over cases (default 1: a progress bar "
+                    "in m/s along each branch)")
     co.add_argument("--no-period-two", action="store_true",
                     help="do not follow period-2 branches from period doublings")
     co.add_argument("--json", metavar="FILE", help="write every branch and point as JSON")
@@ -584,8 +641,36 @@ def build_parser() -> argparse.ArgumentParser:
     co.add_argument("--plot", metavar="FILE", help="write the bifurcation diagram as PNG")
     co.add_argument("--sweep-json", metavar="FILE", help="overlay the points of a "
                     "`hunting sweep --json` file on the plot")
-    _add_set_flag(co)
     co.set_defaults(func=_cmd_continuation)
+
+    mp = sub.add_parser(
+        "map", help="stability map: critical speeds over a grid of one or two parameters",
+        description="Linear (eigenvalue) critical speed, and on request the nonlinear one, "
+        "at every point of a grid of one or two schema parameters (e.g. --vary "
+        "lam=0.02:0.40:20 --vary axle_load=0:150000:16), for one model and contact on the "
+        "seed's perfect track. Finished points are cached: an interrupted map resumes.")
+    mp.add_argument("--model", choices=MODELS, default="3dof", help="equations of motion")
+    mp.add_argument("--contact", choices=CONTACTS, default="dcc",
+                    help="static (scc) or dynamic (dcc) creep coefficients")
+    mp.add_argument("--vary", action="append", metavar="NAME=LOW:HIGH:COUNT",
+                    help="a parameter and its values (COUNT equally spaced, ends included; "
+                    "or NAME=V1,V2,...); once or twice")
+    mp.add_argument("--nonlinear", choices=("none", "ramp", "continuation"), default="none",
+                    help="also the nonlinear critical speed: one-run ramp or continuation "
+                    "(default none)")
+    mp.add_argument("--speed-min", type=_positive, default=10.0,
+                    help="[m/s] lower end of the nonlinear search (default 10)")
+    mp.add_argument("--speed-max", type=_positive, default=100.0,
+                    help="[m/s] upper end of the nonlinear search (default 100)")
+    _add_work_flags(mp)
+    mp.add_argument("--cache", metavar="FILE", help="keep finished points here (default "
+                    "~/.cache/hunting_ros/map-<request>.jsonl)")
+    mp.add_argument("--no-cache", action="store_true", help="keep nothing between runs")
+    mp.add_argument("--json", metavar="FILE", help="write the map as JSON")
+    mp.add_argument("--csv", metavar="FILE", help="write one row per grid point as CSV")
+    mp.add_argument("--plot", metavar="FILE", help="write the map as PNG (heat map for two "
+                    "parameters)")
+    mp.set_defaults(func=_cmd_map)
 
     pf = sub.add_parser(
         "paper-figures", help="regenerate seed Figs. 6-13 and a table of critical speeds",

@@ -204,3 +204,63 @@ def continuation_figure(cases: Sequence[dict], path: str | Path, title: str = ""
     fig.savefig(path, dpi=110)
     plt.close(fig)
     return path
+
+
+def map_figure(result: dict, path: str | Path, title: str = "") -> Path:
+    """A ``hunting map`` result: for one parameter the critical speeds against it; for two
+    a heat map with contour lines of each critical speed (linear, and nonlinear when
+    computed), the nominal point (the configuration without the grid) marked.
+    """
+    import numpy as np
+
+    from .maps import speed_grid_of
+
+    axes_ = result["axes"]
+    keys = ["linear_critical_speed_mps"]
+    if result["nonlinear_method"] != "none":
+        keys.append("nonlinear_critical_speed_mps")
+    names = {"linear_critical_speed_mps": "linear (Hopf) critical speed",
+             "nonlinear_critical_speed_mps": f"nonlinear critical speed "
+                                             f"({result['nonlinear_method']})"}
+    nominal = result["nominal"]
+
+    def label(axis):
+        return f"{axis['name']} [{axis['unit']}]" if axis["unit"] not in ("", "-") \
+            else axis["name"]
+    if len(axes_) == 1:
+        fig, ax = plt.subplots(figsize=(7.5, 4.5))
+        x = axes_[0]["values"]
+        for key, style in zip(keys, ("o-", "s--")):
+            ax.plot(x, speed_grid_of(result, key), style, ms=4, label=names[key])
+            if nominal.get(key) is not None:
+                ax.plot([nominal["values"][axes_[0]["name"]]], [nominal[key]], "k*", ms=12)
+        ax.plot([], [], "k*", ms=10, label="nominal (config without the grid)")
+        ax.set_xlabel(label(axes_[0]))
+        ax.set_ylabel("critical speed [m/s]")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8)
+    else:
+        fig, panels = plt.subplots(1, len(keys), figsize=(6.8 * len(keys), 5.2),
+                                   squeeze=False)
+        x, y = np.array(axes_[1]["values"]), np.array(axes_[0]["values"])
+        for ax, key in zip(panels[0], keys):
+            z = speed_grid_of(result, key)
+            mesh = ax.pcolormesh(x, y, z, shading="nearest", cmap="viridis")
+            if np.isfinite(z).sum() > 3 and len(x) > 1 and len(y) > 1:
+                lines = ax.contour(x, y, z, colors="w", linewidths=0.7)
+                ax.clabel(lines, fmt="%.0f", fontsize=7)
+            fig.colorbar(mesh, ax=ax, label=f"{names[key]} [m/s]")
+            nx, ny = nominal["values"][axes_[1]["name"]], nominal["values"][axes_[0]["name"]]
+            ax.plot([nx], [ny], "r*", ms=14, mec="k", label="nominal")
+            ax.set_xlabel(label(axes_[1]))
+            ax.set_ylabel(label(axes_[0]))
+            ax.set_title(names[key], fontsize=9)
+            ax.legend(fontsize=8, loc="upper right")
+        fig.text(0.01, 0.01, "white: no critical speed in the search range", fontsize=7)
+    fig.suptitle((title + "\n" if title else "") + f"{result['model']} {result['contact']}, "
+                 "seed's perfect track", fontsize=10)
+    fig.tight_layout()
+    path = Path(path)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path

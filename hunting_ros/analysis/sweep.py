@@ -213,12 +213,20 @@ def _call(task):
 
 
 def run_tasks(tasks: Sequence[tuple[Callable, tuple]], jobs: int = 1,
-              scheduler: str | None = None, progress: Callable[[int], None] | None = None
-              ) -> list:
+              scheduler: str | None = None, progress: Callable[[int], None] | None = None,
+              on_result: Callable[[int, Any], None] | None = None) -> list:
     """Run ``(function, args)`` tasks serially, on ``jobs`` processes or on a Dask
-    scheduler; results in task order. ``progress(n)`` is called as tasks finish.
+    scheduler; results in task order. ``progress(n)`` is called as tasks finish, and
+    ``on_result(index, result)`` with each result as it comes (to keep it at once).
     """
     results: list = [None] * len(tasks)
+    if on_result is not None:
+        def keep(i: int, result: Any) -> None:
+            results[i] = result
+            on_result(i, result)
+    else:
+        def keep(i: int, result: Any) -> None:
+            results[i] = result
     if scheduler:
         from dask.distributed import Client
         from dask.distributed import as_completed as dask_completed
@@ -228,7 +236,7 @@ def run_tasks(tasks: Sequence[tuple[Callable, tuple]], jobs: int = 1,
             futures = client.map(_call, list(tasks), pure=False)
             index = {f.key: i for i, f in enumerate(futures)}
             for future in dask_completed(futures):
-                results[index[future.key]] = future.result()
+                keep(index[future.key], future.result())
                 if progress:
                     progress(1)
         finally:
@@ -237,14 +245,14 @@ def run_tasks(tasks: Sequence[tuple[Callable, tuple]], jobs: int = 1,
         return results
     if jobs <= 1 or len(tasks) <= 1:
         for i, task in enumerate(tasks):
-            results[i] = _call(task)
+            keep(i, _call(task))
             if progress:
                 progress(1)
         return results
     with ProcessPoolExecutor(max_workers=jobs, mp_context=get_context("fork")) as pool:
         futures = {pool.submit(_call, task): i for i, task in enumerate(tasks)}
         for future in as_completed(futures):
-            results[futures[future]] = future.result()
+            keep(futures[future], future.result())
             if progress:
                 progress(1)
     return results

@@ -9,6 +9,7 @@ mean, checked against ``scipy.special`` in the tests.
 
 import math
 
+import numpy as np
 from numba import njit
 
 # seed Table 1: C_ij = c1 (b/a)^c2 + c3, nu = 0.28, valid for 0.1 <= b/a <= 1
@@ -82,8 +83,14 @@ def hertz_mn_exact(theta_deg):
 @njit(cache=True)
 def hertz_theta_deg(yaw, k3, d1, d2):
     """Hertz angle theta [deg], seed Eq. 43 with K4 = B - A of seed Eq. 44 (corrected)."""
+    return hertz_theta_deg_cos2(math.cos(2.0 * yaw), k3, d1, d2)
+
+
+@njit(cache=True)
+def hertz_theta_deg_cos2(cos2yaw, k3, d1, d2):
+    """:func:`hertz_theta_deg` from cos(2 psi) (the 3dof has sin and cos of psi at hand)."""
     # CORRECTED seed Eq. 44: square root and differences 1/R - 1/R' (standard B - A)
-    k4 = 0.5 * math.sqrt(max(d1 * d1 + d2 * d2 + 2.0 * d1 * d2 * math.cos(2.0 * yaw), 0.0))
+    k4 = 0.5 * math.sqrt(max(d1 * d1 + d2 * d2 + 2.0 * d1 * d2 * cos2yaw, 0.0))
     return math.degrees(math.acos(min(k4 / k3, 1.0)))  # seed Eq. 43
 
 
@@ -106,14 +113,22 @@ def hertz_semi_axes(normal_load, yaw, k12, k3, d1, d2, exact):
 
 @njit(cache=True)
 def hertz_scale(normal_load, k12, k3):
-    """[3 pi N (K1 + K2) / (4 K3)]^(1/3) of seed Eqs. 38-39 [m]."""
-    return (3.0 * math.pi * normal_load * k12 / (4.0 * k3)) ** (1.0 / 3.0)
+    """[3 pi N (K1 + K2) / (4 K3)]^(1/3) of seed Eqs. 38-39 [m] (a cube root: cheaper
+    than the power and as exact).
+    """
+    return np.cbrt(3.0 * math.pi * normal_load * k12 / (4.0 * k3))
 
 
 @njit(cache=True)
 def hertz_shape(yaw, k3, d1, d2, exact):
     """Hertz m, n at yaw angle ``yaw``: the ellipse's shape, which does not depend on N."""
-    theta = hertz_theta_deg(yaw, k3, d1, d2)
+    return hertz_shape_cos2(math.cos(2.0 * yaw), k3, d1, d2, exact)
+
+
+@njit(cache=True)
+def hertz_shape_cos2(cos2yaw, k3, d1, d2, exact):
+    """:func:`hertz_shape` from cos(2 psi)."""
+    theta = hertz_theta_deg_cos2(cos2yaw, k3, d1, d2)
     if exact:
         return hertz_mn_exact(theta)
     return hertz_m_fit(theta), hertz_n_fit(theta)
@@ -122,11 +137,11 @@ def hertz_shape(yaw, k3, d1, d2, exact):
 @njit(cache=True)
 def kalker_coefficients(b_over_a):
     """Kalker C11, C22, C23, C33 from the seed Table 1 fits (seed Eq. 45)."""
-    r = b_over_a
-    c11 = 1.2460 * r ** -0.8524 + 2.9650
-    c22 = 1.6650 * r ** -0.8238 + 2.0310
-    c23 = 0.8630 * r ** -1.2200 + 0.6391
-    c33 = 0.7695 * r ** 1.0080 + 0.4180
+    log_r = math.log(b_over_a)  # one logarithm for the four powers r^c = exp(c log r)
+    c11 = 1.2460 * math.exp(-0.8524 * log_r) + 2.9650
+    c22 = 1.6650 * math.exp(-0.8238 * log_r) + 2.0310
+    c23 = 0.8630 * math.exp(-1.2200 * log_r) + 0.6391
+    c33 = 0.7695 * math.exp(1.0080 * log_r) + 0.4180
     return c11, c22, c23, c33
 
 

@@ -2,9 +2,13 @@
 Equations of motion of the wheelset, 2DOF (seed section 3) and 3DOF (seed section 2).
 
 Compiled kernels on plain arrays (state: ``layout.State``, parameters: ``layout.P``,
-outputs: ``layout.Out``). One evaluation writes the state derivative and, in the same
-pass, the normal loads, creep forces and coefficients, so the node publishes exactly what
-the integrator used. No allocation inside: callers pass the output arrays.
+outputs: ``layout.Out``). One source per model (``_deriv2``, ``_deriv3``), compiled into
+specialised paths: ``deriv`` writes the state derivative and, in the same pass, the normal
+loads, creep forces and coefficients (what the node publishes is what the integrator
+used); ``rates_2scc``, ``rates_2dcc``, ``rates_3scc``, ``rates_3dcc`` write the derivative
+only, with the contact law fixed at compile time, for the integrator's stages. No
+allocation inside: callers pass the arrays. test/reference_kernels.py keeps the kernels as
+they were before this specialisation, and the tests hold these to them.
 
 3DOF (docs/MODEL.md section 4): y, psi, x and theta are integrated; z and phi follow the
 constraints seed Eqs. 21-22; the accelerations and the normal loads N_L, N_R are solved
@@ -15,50 +19,56 @@ fixed-point iteration.
 
 import math
 
-import numpy as np
 from numba import njit
 
-from .contact import creep_coefficients_from_shape, hertz_scale, hertz_shape, kalker_coefficients
+from .contact import (
+    creep_coefficients_from_shape,
+    hertz_scale,
+    hertz_shape_cos2,
+    kalker_coefficients,
+)
 from .forces import LINEAR, creep_saturation, damper_force, flange_force
 from .layout import N_PARAM, Out, P, State
 
 
-@njit(cache=True)
-def contact_shape(p, yaw):
-    """Hertz m, n and Kalker C11, C22, C23, C33 at yaw ``yaw`` (DCC; independent of N)."""
-    if p[P.DCC] < 0.5:
+@njit(cache=True, inline="always")
+def _shape(p, cos2yaw, dcc):
+    """Hertz m, n and Kalker C11, C22, C23, C33 at the yaw angle psi of cos(2 psi) =
+    ``cos2yaw`` (DCC; independent of N).
+    """
+    if not dcc:
         return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
-    m, n = hertz_shape(yaw, p[P.HERTZ_K3], p[P.HERTZ_D1], p[P.HERTZ_D2],
-                       p[P.HERTZ_EXACT] > 0.5)
+    m, n = hertz_shape_cos2(cos2yaw, p[P.HERTZ_K3], p[P.HERTZ_D1], p[P.HERTZ_D2],
+                            p[P.HERTZ_EXACT] > 0.5)
     c11, c22, c23, c33 = kalker_coefficients(n / m)
     return m, n, c11, c22, c23, c33
 
 
-@njit(cache=True)
-def wheel_coefficients(p, normal_load, shape, out, side):
-    """Creep coefficients of one wheel into ``out``: Table 2 (SCC) or seed Eqs. 32-47 (DCC).
-
-    :param shape: ``contact_shape(p, yaw)`` of this evaluation
-    :param side: 0 left, 1 right (selects the Out slots)
+@njit(cache=True, inline="always")
+def _coefficients(p, dcc, normal_load, shape):
+    """Creep coefficients f11, f12, f22, f33 of one wheel and its Hertz semi-axes a, b:
+    Table 2 (SCC) or seed Eqs. 32-47 (DCC, ``shape`` from ``_shape``).
     """
+    if not dcc:
+        return p[P.F11], p[P.F12], p[P.F22], p[P.F33], 0.0, 0.0
+    m, n, c11, c22, c23, c33 = shape
+    scale = hertz_scale(normal_load, p[P.HERTZ_K12], p[P.HERTZ_K3]) if normal_load > 0.0 \
+        else 0.0
+    f11, f12, f22, f33 = creep_coefficients_from_shape(scale, m, n, c11, c22, c23, c33,
+                                                       p[P.SHEAR])
+    return f11, f12, f22, f33, m * scale, n * scale
+
+
+@njit(cache=True, inline="always")
+def _write_coefficients(out, side, f11, f12, f22, f33, a_ax, b_ax):
     base = Out.F11_L if side == 0 else Out.F11_R
     axes = Out.A_AX_L if side == 0 else Out.A_AX_R
-    if p[P.DCC] > 0.5:
-        m, n, c11, c22, c23, c33 = shape
-        scale = hertz_scale(normal_load, p[P.HERTZ_K12], p[P.HERTZ_K3]) if normal_load > 0.0 \
-            else 0.0
-        f11, f12, f22, f33 = creep_coefficients_from_shape(scale, m, n, c11, c22, c23, c33,
-                                                           p[P.SHEAR])
-        out[axes] = m * scale
-        out[axes + 1] = n * scale
-    else:
-        f11, f12, f22, f33 = p[P.F11], p[P.F12], p[P.F22], p[P.F33]
-        out[axes] = 0.0
-        out[axes + 1] = 0.0
     out[base] = f11
     out[base + 1] = f12
     out[base + 2] = f22
     out[base + 3] = f33
+    out[axes] = a_ax
+    out[axes + 1] = b_ax
 
 
 @njit(cache=True)
@@ -92,11 +102,13 @@ def track_at(p, distance):
     return y, dy, c0 + t * (c1 - c0)
 
 
-@njit(cache=True)
-def deriv2(s, p, ds, out):
+@njit(cache=True, inline="always")
+def _deriv2(s, p, ds, out, dcc, want_out):
     """Simplified 2DOF model (y, psi), seed section 3 with the switches of MODEL.md section 5.
 
     Linear trigonometry, constant x_dot = theta_dot = 0, equal static normal loads.
+    Outputs into ``out`` only if ``want_out``; returns the creep coefficients f11, f22,
+    f33 in force (the integrator's stiffness bound).
     """
     speed = p[P.SPEED]
     y = s[State.Y]
@@ -113,13 +125,13 @@ def deriv2(s, p, ds, out):
     m, r0, lam, a, b = p[P.M], p[P.R0], p[P.LAM], p[P.A], p[P.B]
     kphi = p[P.KPHI]
     weight = m * p[P.G_ACC] + p[P.W_EXT]
-    normal = 0.5 * weight / math.cos(p[P.DELTA0])  # seed Eq. 13 with z_ddot = 0, no roll
-    wheel_coefficients(p, normal, contact_shape(p, yaw_r), out, 0)
-    for k in range(4):  # equal loads and one yaw angle: the right wheel is the left one
-        out[Out.F11_R + k] = out[Out.F11_L + k]
-    out[Out.A_AX_R] = out[Out.A_AX_L]
-    out[Out.B_AX_R] = out[Out.B_AX_L]
-    f11, f12, f22, f33 = out[Out.F11_L], out[Out.F12_L], out[Out.F22_L], out[Out.F33_L]
+    law = int(p[P.CREEP_LAW])
+    normal = 0.0  # seed Eq. 13 with z_ddot = 0, no roll; not needed by the linear SCC rates
+    if dcc or law != LINEAR or want_out:
+        normal = 0.5 * weight / math.cos(p[P.DELTA0])
+    # equal loads and one yaw angle: the right wheel's coefficients are the left one's
+    f11, f12, f22, f33, a_ax, b_ax = _coefficients(p, dcc, normal,
+                                                  _shape(p, math.cos(2.0 * yaw_r), dcc))
     spin = p[P.SW_SPIN]
     # lateral creepage, seed Eq. 27 linearised; roll rate from seed Eq. 22 when switched on
     roll_gain = 1.0 + p[P.SW_ROLL] * (r0 + a * lam) * kphi
@@ -129,7 +141,6 @@ def deriv2(s, p, ds, out):
     fy = -f11 * xi_y - spin * f12 * xi_sp  # seed Eq. 24, per wheel
     mz = spin * (f12 * xi_y - f22 * xi_sp)  # seed Eq. 25, per wheel
     fx = f33 * xi_x  # seed Eq. 23 on the left wheel; the right one is opposite
-    law = int(p[P.CREEP_LAW])
     if law != LINEAR:  # MODEL.md 11: both wheels have the same resultant here
         k = creep_saturation(law, p[P.MU], normal, fx, fy, p[P.POLACH_KA], p[P.POLACH_KS],
                              p[P.POLACH_A], p[P.POLACH_B],
@@ -154,75 +165,41 @@ def deriv2(s, p, ds, out):
     ds[State.VY] = ay
     ds[State.VYAW] = myaw / p[P.IZ]  # seed Eq. 16 with phi = 0
     ds[State.DIST] = speed
-    out[Out.N_L] = normal
-    out[Out.N_R] = normal
-    out[Out.FX_L] = fx
-    out[Out.FY_L] = fy
-    out[Out.MZ_L] = mz
-    out[Out.FX_R] = -fx
-    out[Out.FY_R] = fy
-    out[Out.MZ_R] = mz
-    out[Out.FLANGE] = flange
-    out[Out.Z] = 0.0
-    out[Out.VZ] = 0.0
-    out[Out.ROLL] = kphi * y_r
-    out[Out.VROLL] = kphi * vy_r
-    out[Out.AZ] = 0.0
-    out[Out.AROLL] = kphi * (ay - speed * speed * ddyt)
-    # wheel forces of the rails in the track frame (running safety): the normal loads'
-    # lateral parts -N sin(delta0 + phi) left and +N sin(delta0 - phi) right (linearised;
-    # they sum to grav_y), the flange force on the flanging wheel; sum Y = m y_dd - susp_y
-    half = 0.5 * p[P.SW_GRAV] * weight
-    out[Out.Y_L] = fy - half * (math.tan(p[P.DELTA0]) + kphi * y_r) - (
-        flange if y_r > 0.0 else 0.0)
-    out[Out.Y_R] = fy + half * (math.tan(p[P.DELTA0]) - kphi * y_r) - (
-        flange if y_r < 0.0 else 0.0)
-    out[Out.Q_L] = 0.5 * weight
-    out[Out.Q_R] = 0.5 * weight
-    out[Out.TRACK_Y] = yt
-    out[Out.Y_REL] = y_r
-    out[Out.YAW_REL] = yaw_r
-    out[Out.VY_REL] = vy_r
-    out[Out.VYAW_REL] = vyaw_r
-
-
-@njit(cache=True)
-def lu_factor(mat, piv, n):
-    """LU factorisation of mat[:n, :n] in place with partial pivoting (row swaps in piv)."""
-    for col in range(n):
-        best = col
-        for row in range(col + 1, n):
-            if abs(mat[row, col]) > abs(mat[best, col]):
-                best = row
-        piv[col] = best
-        if best != col:
-            for k in range(n):
-                mat[col, k], mat[best, k] = mat[best, k], mat[col, k]
-        inv = 1.0 / mat[col, col]
-        for row in range(col + 1, n):
-            mat[row, col] *= inv
-            factor = mat[row, col]
-            if factor != 0.0:
-                for k in range(col + 1, n):
-                    mat[row, k] -= factor * mat[col, k]
-
-
-@njit(cache=True)
-def lu_solve(mat, piv, rhs, n):
-    """Solve with the factors of :func:`lu_factor`; the solution replaces rhs."""
-    for col in range(n):
-        if piv[col] != col:
-            rhs[col], rhs[piv[col]] = rhs[piv[col]], rhs[col]
-    for row in range(n):
-        acc = rhs[row]
-        for k in range(row):
-            acc -= mat[row, k] * rhs[k]
-        rhs[row] = acc
-    for row in range(n - 1, -1, -1):
-        acc = rhs[row]
-        for k in range(row + 1, n):
-            acc -= mat[row, k] * rhs[k]
-        rhs[row] = acc / mat[row, row]
+    if want_out:
+        _write_coefficients(out, 0, f11, f12, f22, f33, a_ax, b_ax)
+        _write_coefficients(out, 1, f11, f12, f22, f33, a_ax, b_ax)
+        out[Out.N_L] = normal
+        out[Out.N_R] = normal
+        out[Out.FX_L] = fx
+        out[Out.FY_L] = fy
+        out[Out.MZ_L] = mz
+        out[Out.FX_R] = -fx
+        out[Out.FY_R] = fy
+        out[Out.MZ_R] = mz
+        out[Out.FLANGE] = flange
+        out[Out.Z] = 0.0
+        out[Out.VZ] = 0.0
+        out[Out.ROLL] = kphi * y_r
+        out[Out.VROLL] = kphi * vy_r
+        out[Out.AZ] = 0.0
+        out[Out.AROLL] = kphi * (ay - speed * speed * ddyt)
+        # wheel forces of the rails in the track frame (running safety): the normal loads'
+        # lateral parts -N sin(delta0 + phi) left and +N sin(delta0 - phi) right
+        # (linearised; they sum to grav_y), the flange force on the flanging wheel;
+        # sum Y = m y_dd - susp_y
+        half = 0.5 * p[P.SW_GRAV] * weight
+        out[Out.Y_L] = fy - half * (math.tan(p[P.DELTA0]) + kphi * y_r) - (
+            flange if y_r > 0.0 else 0.0)
+        out[Out.Y_R] = fy + half * (math.tan(p[P.DELTA0]) - kphi * y_r) - (
+            flange if y_r < 0.0 else 0.0)
+        out[Out.Q_L] = 0.5 * weight
+        out[Out.Q_R] = 0.5 * weight
+        out[Out.TRACK_Y] = yt
+        out[Out.Y_REL] = y_r
+        out[Out.YAW_REL] = yaw_r
+        out[Out.VY_REL] = vy_r
+        out[Out.VYAW_REL] = vyaw_r
+    return f11, f22, f33
 
 
 @njit(cache=True)
@@ -230,9 +207,13 @@ def _cross(ax, ay, az, bx, by, bz):
     return ay * bz - az * by, az * bx - ax * bz, ax * by - ay * bx
 
 
-@njit(cache=True)
-def deriv3(s, p, ds, out):
-    """Full 3DOF model, seed section 2 with every trigonometric term (MODEL.md section 4)."""
+@njit(cache=True, inline="always")
+def _deriv3(s, p, ds, out, dcc, want_out):
+    """Full 3DOF model, seed section 2 with every trigonometric term (MODEL.md section 4).
+
+    Outputs into ``out`` only if ``want_out``; returns the largest f11, f22, f33 of the two
+    wheels (the integrator's stiffness bound).
+    """
     speed = p[P.SPEED]
     x = s[State.X]
     y = s[State.Y]
@@ -243,7 +224,7 @@ def deriv3(s, p, ds, out):
     vspin = s[State.VSPIN]
     m, r0, lam, a, b = p[P.M], p[P.R0], p[P.LAM], p[P.A], p[P.B]
     ix, iy, iz = p[P.IX], p[P.IY], p[P.IZ]
-    kphi, cz, d0 = p[P.KPHI], p[P.CZ], p[P.DELTA0]
+    kphi, cz = p[P.KPHI], p[P.CZ]
     omega = speed / r0
     spin_rate = omega + vspin
     # the rails' lateral alignment at the wheelset (MODEL.md 9.2): contact geometry,
@@ -272,9 +253,10 @@ def deriv3(s, p, ds, out):
     r_r = r0 - lam * y_r
     arm_l = a - y_r  # a - d_L
     arm_r = a + y_r  # a + d_R
-    sd0, cd0 = math.sin(d0), math.cos(d0)
-    sdl, cdl = math.sin(d0 + roll), math.cos(d0 + roll)
-    sdr, cdr = math.sin(d0 - roll), math.cos(d0 - roll)
+    sd0, cd0 = p[P.SIN_DELTA0], p[P.COS_DELTA0]
+    # sin and cos of d0 +- roll by the angle-sum identities (four products, not four calls)
+    sdl, cdl = sd0 * cph + cd0 * sph, cd0 * cph - sd0 * sph
+    sdr, cdr = sd0 * cph - cd0 * sph, cd0 * cph + sd0 * sph
     ux = (speed + vx) / speed
     inv_v = 1.0 / speed
     # creepages, seed Eqs. 26-31
@@ -312,30 +294,33 @@ def deriv3(s, p, ds, out):
     gravity = m * p[P.G_ACC] + p[P.W_EXT]
     n_l = 0.5 * gravity / cd0  # first guess: static split
     n_r = n_l
-    iterations = int(p[P.DCC_ITER]) if p[P.DCC] > 0.5 else 1
+    iterations = int(p[P.DCC_ITER]) if dcc else 1
     law = int(p[P.CREEP_LAW])
-    # the matrix of the unknowns does not depend on the creep coefficients: factor once
-    # unknowns: 0 y_dd, 1 psi_dd, 2 x_dd, 3 theta_dd, 4 N_L, 5 N_R
-    mat = np.zeros((6, 6))
-    piv = np.empty(6, dtype=np.int64)
-    rhs = np.empty(6)
-    mat[0, 2] = m  # seed Eq. 11
-    mat[0, 4] = -nlx
-    mat[0, 5] = -nrx
-    mat[1, 0] = m  # seed Eq. 12
-    mat[1, 4] = -nly
-    mat[1, 5] = -nry
-    mat[2, 0] = m * 2.0 * cz * y_r  # seed Eq. 13 with z_dd from seed Eq. 21
-    mat[2, 1] = m * z_yaw
-    mat[2, 4] = -nlz
-    mat[2, 5] = -nrz
-    mat[3, 0] = ix * kphi  # seed Eq. 14: roll about i1, phi_dd = kphi y_dd (seed Eq. 22)
-    mat[3, 4] = -c_l
-    mat[3, 5] = c_r
-    mat[4, 1] = iy * sph  # seed Eq. 15: spin about the axle
-    mat[4, 3] = iy
-    mat[5, 1] = iz * cph  # seed Eq. 16: about kw (yaw)
-    lu_factor(mat, piv, 6)
+    # The unknowns y_dd, psi_dd, x_dd, theta_dd, N_L, N_R solve seed Eqs. 11-16 as a linear
+    # system whose matrix does not depend on the creep coefficients (MODEL.md 4.4):
+    #   Eq. 11  m x_dd                  - nlx N_L - nrx N_R = r0
+    #   Eq. 12  m y_dd                  - nly N_L - nry N_R = r1
+    #   Eq. 13  2 m cz y_r y_dd + m z_yaw psi_dd - nlz N_L - nrz N_R = r2 (z_dd by Eq. 21)
+    #   Eq. 14  ix kphi y_dd            - c_l N_L + c_r N_R = r3 (phi_dd = kphi y_dd, Eq. 22)
+    #   Eq. 15  iy sph psi_dd + iy theta_dd                 = r4
+    #   Eq. 16  iz cph psi_dd                               = r5
+    # so psi_dd and theta_dd follow from Eqs. 16 and 15, y_dd, N_L, N_R from the 3x3 of
+    # Eqs. 12-14 (its inverse computed once here), x_dd from Eq. 11.
+    g00, g01, g02 = m, -nly, -nry
+    g10, g11, g12 = m * 2.0 * cz * y_r, -nlz, -nrz
+    g20, g21, g22 = ix * kphi, -c_l, c_r
+    h00 = g11 * g22 - g12 * g21
+    h01 = g02 * g21 - g01 * g22
+    h02 = g01 * g12 - g02 * g11
+    h10 = g12 * g20 - g10 * g22
+    h11 = g00 * g22 - g02 * g20
+    h12 = g02 * g10 - g00 * g12
+    h20 = g10 * g21 - g11 * g20
+    h21 = g01 * g20 - g00 * g21
+    h22 = g00 * g11 - g01 * g10
+    inv_det = 1.0 / (g00 * h00 + g01 * h10 + g02 * h20)
+    m_zyaw = m * z_yaw
+    inv_iz_cph = 1.0 / (iz * cph)
     # right-hand sides without creep forces
     base0 = -p[P.SW_LONG] * 2.0 * p[P.KPSI] * x  # longitudinal springs, MODEL.md E9
     base1 = -2.0 * (p[P.KY] * y + p[P.CY] * vy) - flange  # seed Eqs. 17, 19
@@ -346,16 +331,22 @@ def deriv3(s, p, ds, out):
     base4 = -iy * vyaw * vroll * cph - (ix - iz) * vroll * vyaw * cph
     base5 = iz * vyaw * vroll * sph - iy * vroll * (spin_rate + vyaw * sph) \
         + ix * vyaw * vroll * sph  # the gyroscopic terms the seed calls w(...)
-    shape = contact_shape(p, yaw_r)
-    for _ in range(iterations):
-        wheel_coefficients(p, n_l, shape, out, 0)
-        wheel_coefficients(p, n_r, shape, out, 1)
-        fx_l = -out[Out.F33_L] * xi_xl  # seed Eq. 23
-        fy_l = -out[Out.F11_L] * xi_yl - out[Out.F12_L] * xi_sl  # seed Eq. 24
-        mz_l = out[Out.F12_L] * xi_yl - out[Out.F22_L] * xi_sl  # seed Eq. 25
-        fx_r = -out[Out.F33_R] * xi_xr
-        fy_r = -out[Out.F11_R] * xi_yr - out[Out.F12_R] * xi_sr
-        mz_r = out[Out.F12_R] * xi_yr - out[Out.F22_R] * xi_sr
+    shape = _shape(p, cy * cy - sy * sy, dcc)  # cos(2 psi)
+    # first pass: both wheels at the static split (equal loads, equal coefficients)
+    c_l11, c_l12, c_l22, c_l33, a_l, b_l = _coefficients(p, dcc, n_l, shape)
+    c_r11, c_r12, c_r22, c_r33, a_r, b_r = c_l11, c_l12, c_l22, c_l33, a_l, b_l
+    y_dd = psi_dd = x_dd = theta_dd = 0.0
+    fx_l = fy_l = mz_l = fx_r = fy_r = mz_r = 0.0
+    for it in range(iterations):
+        if it > 0:  # DCC: the coefficients of the loads just solved for
+            c_l11, c_l12, c_l22, c_l33, a_l, b_l = _coefficients(p, dcc, n_l, shape)
+            c_r11, c_r12, c_r22, c_r33, a_r, b_r = _coefficients(p, dcc, n_r, shape)
+        fx_l = -c_l33 * xi_xl  # seed Eq. 23
+        fy_l = -c_l11 * xi_yl - c_l12 * xi_sl  # seed Eq. 24
+        mz_l = c_l12 * xi_yl - c_l22 * xi_sl  # seed Eq. 25
+        fx_r = -c_r33 * xi_xr
+        fy_r = -c_r11 * xi_yr - c_r12 * xi_sr
+        mz_r = c_r12 * xi_yr - c_r22 * xi_sr
         if law != LINEAR:  # MODEL.md 11: the saturated resultant, per wheel and load
             k_l = creep_saturation(law, p[P.MU], n_l, fx_l, fy_l, p[P.POLACH_KA],
                                    p[P.POLACH_KS], p[P.POLACH_A], p[P.POLACH_B],
@@ -378,24 +369,32 @@ def deriv3(s, p, ds, out):
         mx = mlx + mrx + mz_l * nlx + mz_r * nrx
         my = mly + mry + mz_l * nly + mz_r * nry
         mzz = mlz + mrz + mz_l * nlz + mz_r * nrz + m_vertical
-        rhs[0] = flx + frx + base0
-        rhs[1] = fly + fry + base1
-        rhs[2] = flz + frz + base2
-        rhs[3] = mx * i1x + my * i1y + base3
-        rhs[4] = mx * jwx + my * jwy + mzz * jwz + base4
-        rhs[5] = mx * kwx + my * kwy + mzz * kwz + base5
-        lu_solve(mat, piv, rhs, 6)
-        n_l = rhs[4]
-        n_r = rhs[5]
+        r0_ = flx + frx + base0
+        r1_ = fly + fry + base1
+        r2_ = flz + frz + base2
+        r3_ = mx * i1x + my * i1y + base3
+        r4_ = mx * jwx + my * jwy + mzz * jwz + base4
+        r5_ = mx * kwx + my * kwy + mzz * kwz + base5
+        psi_dd = r5_ * inv_iz_cph
+        theta_dd = r4_ / iy - sph * psi_dd
+        q1 = r2_ - m_zyaw * psi_dd
+        y_dd = (h00 * r1_ + h01 * q1 + h02 * r3_) * inv_det
+        n_l = (h10 * r1_ + h11 * q1 + h12 * r3_) * inv_det
+        n_r = (h20 * r1_ + h21 * q1 + h22 * r3_) * inv_det
+        x_dd = (r0_ + nlx * n_l + nrx * n_r) / m
     ds[State.X] = vx
     ds[State.Y] = vy
     ds[State.YAW] = vyaw
     ds[State.SPIN] = vspin
-    ds[State.VX] = rhs[2]
-    ds[State.VY] = rhs[0]
-    ds[State.VYAW] = rhs[1]
-    ds[State.VSPIN] = rhs[3]
+    ds[State.VX] = x_dd
+    ds[State.VY] = y_dd
+    ds[State.VYAW] = psi_dd
+    ds[State.VSPIN] = theta_dd
     ds[State.DIST] = speed
+    if not want_out:
+        return max(c_l11, c_r11), max(c_l22, c_r22), max(c_l33, c_r33)
+    _write_coefficients(out, 0, c_l11, c_l12, c_l22, c_l33, a_l, b_l)
+    _write_coefficients(out, 1, c_r11, c_r12, c_r22, c_r33, a_r, b_r)
     out[Out.N_L] = n_l
     out[Out.N_R] = n_r
     out[Out.FX_L] = fx_l
@@ -409,8 +408,8 @@ def deriv3(s, p, ds, out):
     out[Out.VZ] = vz
     out[Out.ROLL] = roll
     out[Out.VROLL] = vroll
-    out[Out.AZ] = z_yaw * rhs[1] + 2.0 * cz * y_r * (rhs[0] - ay_t) + z_acc0
-    out[Out.AROLL] = kphi * (rhs[0] - ay_t)
+    out[Out.AZ] = z_yaw * psi_dd + 2.0 * cz * y_r * (y_dd - ay_t) + z_acc0
+    out[Out.AROLL] = kphi * (y_dd - ay_t)
     # wheel forces of the rails in the track frame (running safety): creep force plus the
     # normal load's lateral / vertical part, the flange force on the flanging wheel;
     # Y_L + Y_R = m y_dd - suspension force (the lateral row of the system above)
@@ -423,12 +422,46 @@ def deriv3(s, p, ds, out):
     out[Out.YAW_REL] = yaw_r
     out[Out.VY_REL] = vy_r
     out[Out.VYAW_REL] = vyaw_r
+    return max(c_l11, c_r11), max(c_l22, c_r22), max(c_l33, c_r33)
 
 
 @njit(cache=True)
 def deriv(s, p, ds, out):
-    """State derivative of the model selected by ``p[P.MODEL3]``."""
+    """State derivative and every output of the model and contact law selected by ``p``
+    (``p[P.MODEL3]``, ``p[P.DCC]``): what a caller publishes or records.
+    """
     if p[P.MODEL3] > 0.5:
-        deriv3(s, p, ds, out)
+        if p[P.DCC] > 0.5:
+            _deriv3(s, p, ds, out, True, True)
+        else:
+            _deriv3(s, p, ds, out, False, True)
+    elif p[P.DCC] > 0.5:
+        _deriv2(s, p, ds, out, True, True)
     else:
-        deriv2(s, p, ds, out)
+        _deriv2(s, p, ds, out, False, True)
+
+
+# the integrator's stages: the derivative only, model and contact fixed at compile time;
+# each returns the creep coefficients f11, f22, f33 in force (largest of the two wheels)
+@njit(cache=True, inline="always")
+def rates_2scc(s, p, ds):
+    """2DOF, static creep coefficients: ds only."""
+    return _deriv2(s, p, ds, ds, False, False)
+
+
+@njit(cache=True, inline="always")
+def rates_2dcc(s, p, ds):
+    """2DOF, dynamic creep coefficients: ds only."""
+    return _deriv2(s, p, ds, ds, True, False)
+
+
+@njit(cache=True, inline="always")
+def rates_3scc(s, p, ds):
+    """3DOF, static creep coefficients: ds only."""
+    return _deriv3(s, p, ds, ds, False, False)
+
+
+@njit(cache=True, inline="always")
+def rates_3dcc(s, p, ds):
+    """3DOF, dynamic creep coefficients: ds only."""
+    return _deriv3(s, p, ds, ds, True, False)

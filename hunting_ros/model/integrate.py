@@ -17,7 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
-from .equations import deriv, track_at
+from .equations import deriv, rates_2dcc, rates_2scc, rates_3dcc, rates_3scc, track_at
 from .layout import N_OUT, N_STATE, Out, P, State
 from .outputs import Snapshot, snapshot
 from .params import Config, ParameterError, check
@@ -26,12 +26,11 @@ from .system import pack
 STABILITY_LIMIT = 2.0  # h * rho kept at or below this (RK4 real-axis bound 2.785)
 
 
-@njit(cache=True)
-def stiffness_bound(p, out):
-    """Largest creep-damping rate rho [1/s] of the current coefficients (both wheels)."""
-    f11 = max(out[Out.F11_L], out[Out.F11_R])
-    f22 = max(out[Out.F22_L], out[Out.F22_R])
-    f33 = max(out[Out.F33_L], out[Out.F33_R])
+@njit(cache=True, inline="always")
+def stiffness_bound(p, f11, f22, f33):
+    """Largest creep-damping rate rho [1/s] of the creep coefficients in force (the
+    largest of the two wheels' f11, f22, f33).
+    """
     m, iz = p[P.M], p[P.IZ]
     lateral = 2.0 * f11 / m * 1.1  # 1.1: roll gain of the lateral creepage
     yaw = 2.0 * (f33 * p[P.A] ** 2 + f22) / iz
@@ -42,39 +41,35 @@ def stiffness_bound(p, out):
     return rho / p[P.SPEED] + math.sqrt(p[P.KR] / m)
 
 
-@njit(cache=True)
-def rk4_steps(s, p, dt, n_steps, work, out):
-    """Advance ``s`` in place by ``n_steps`` outer steps of ``dt``; ``out`` is left with
-    the last stage's outputs (see :func:`rk4_advance` for those of the final state).
-
-    :param work: (5, N_STATE) scratch array
-    :returns: (steps done, substeps done); fewer steps than asked if the state went
-        non-finite (the state is then left at the last finite value)
+@njit(cache=True, inline="always")
+def _rk4(rates, dcc, s, p, dt, n_steps, work):
+    """Classical RK4 on the derivative-only kernel ``rates`` (inlined where this is, in
+    rk4_2scc, ...: one compiled loop per kernel, the kernel inlined at its one call site,
+    the four stages being a loop); ``dcc``: the coefficients vary, so the stiffness bound
+    is taken at each step.
     """
-    k1 = work[0]
-    k2 = work[1]
-    k3 = work[2]
-    k4 = work[3]
     tmp = work[4]
-    n = s.shape[0]
+    n = N_STATE  # a compile-time trip count
     substeps = 0
+    # static coefficients: the bound is the table's, once per call (the speed is fixed)
+    nsub = 1 if dcc else max(1, int(math.ceil(dt * stiffness_bound(
+        p, p[P.F11], p[P.F22], p[P.F33]) / STABILITY_LIMIT)))
+    h = dt / nsub
     for step in range(n_steps):
-        deriv(s, p, k1, out)
-        rho = stiffness_bound(p, out)
-        nsub = max(1, int(math.ceil(dt * rho / STABILITY_LIMIT)))
-        h = dt / nsub
-        for j in range(nsub):
-            if j > 0:
-                deriv(s, p, k1, out)
-            for i in range(n):
-                tmp[i] = s[i] + 0.5 * h * k1[i]
-            deriv(tmp, p, k2, out)
-            for i in range(n):
-                tmp[i] = s[i] + 0.5 * h * k2[i]
-            deriv(tmp, p, k3, out)
-            for i in range(n):
-                tmp[i] = s[i] + h * k3[i]
-            deriv(tmp, p, k4, out)
+        j = 0
+        while j < nsub:
+            for stage in range(4):
+                k = work[stage]
+                f11, f22, f33 = rates(s if stage == 0 else tmp, p, k)
+                if stage == 0 and j == 0 and dcc:  # the bound at the step's start
+                    rho = stiffness_bound(p, f11, f22, f33)
+                    nsub = max(1, int(math.ceil(dt * rho / STABILITY_LIMIT)))
+                    h = dt / nsub
+                if stage < 3:
+                    c = h if stage == 2 else 0.5 * h
+                    for i in range(n):
+                        tmp[i] = s[i] + c * k[i]
+            k1, k2, k3, k4 = work[0], work[1], work[2], work[3]
             finite = True
             for i in range(n):
                 tmp[i] = s[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
@@ -85,7 +80,49 @@ def rk4_steps(s, p, dt, n_steps, work, out):
             for i in range(n):
                 s[i] = tmp[i]
             substeps += 1
+            j += 1
     return n_steps, substeps
+
+
+@njit(cache=True)
+def rk4_2scc(s, p, dt, n_steps, work):
+    return _rk4(rates_2scc, False, s, p, dt, n_steps, work)
+
+
+@njit(cache=True)
+def rk4_2dcc(s, p, dt, n_steps, work):
+    return _rk4(rates_2dcc, True, s, p, dt, n_steps, work)
+
+
+@njit(cache=True)
+def rk4_3scc(s, p, dt, n_steps, work):
+    return _rk4(rates_3scc, False, s, p, dt, n_steps, work)
+
+
+@njit(cache=True)
+def rk4_3dcc(s, p, dt, n_steps, work):
+    return _rk4(rates_3dcc, True, s, p, dt, n_steps, work)
+
+
+@njit(cache=True)
+def rk4_steps(s, p, dt, n_steps, work, out):
+    """Advance ``s`` in place by ``n_steps`` outer steps of ``dt``, each split into the
+    fewest RK4 substeps that keep h rho <= STABILITY_LIMIT (rho from the coefficients at
+    the step's start), on the specialised derivative-only kernel of ``p``'s model and
+    contact law (chosen once per call). ``out`` is not written (see :func:`rk4_advance`).
+
+    :param work: (5, N_STATE) scratch array
+    :returns: (steps done, substeps done); fewer steps than asked if the state went
+        non-finite (the state is then left at the last finite value)
+    """
+    kind = (2 if p[P.MODEL3] > 0.5 else 0) + (1 if p[P.DCC] > 0.5 else 0)
+    if kind == 0:
+        return rk4_2scc(s, p, dt, n_steps, work)
+    if kind == 1:
+        return rk4_2dcc(s, p, dt, n_steps, work)
+    if kind == 2:
+        return rk4_3scc(s, p, dt, n_steps, work)
+    return rk4_3dcc(s, p, dt, n_steps, work)
 
 
 @njit(cache=True)

@@ -36,6 +36,8 @@ DERIVED_SLOTS = (
     ("HERTZ_D2", "1/R_r - 1/R'_r, rail curvature difference [1/m]"),
     ("SHEAR", "combined shear modulus G, seed Eq. 36 [Pa]"),
     ("DELTA0", "contact angle of the conical tread, atan(lam) [rad]"),
+    ("SIN_DELTA0", "sin(DELTA0) [-]"),
+    ("COS_DELTA0", "cos(DELTA0) [-]"),
     ("KPHI", "roll per lateral displacement lam/(a - lam r0), seed Eq. 22 [1/m]"),
     ("CZ", "lam a/(a - lam r0)^2 of seed Eq. 21 [1/m]"),
     ("TRACK_N", "samples of the track table appended after the slots (0: perfect track)"),

@@ -84,6 +84,8 @@ def pack(config: Config) -> np.ndarray:
         "HERTZ_D2": d2,
         "SHEAR": config.material.G,
         "DELTA0": math.atan(ws.lam),  # conical tread: contact angle = cone angle
+        "SIN_DELTA0": math.sin(math.atan(ws.lam)),
+        "COS_DELTA0": math.cos(math.atan(ws.lam)),
         "KPHI": ws.lam / (ws.a - ws.lam * ws.r0),  # seed Eq. 22
         "CZ": ws.lam * ws.a / (ws.a - ws.lam * ws.r0) ** 2,  # seed Eq. 21
         "TRACK_N": 0.0 if table is None else float(len(table.y)),

@@ -1,0 +1,102 @@
+"""The specialised kernels (issue 13) against the frozen reference of the kernels before
+it (test/reference_kernels.py), on the same trajectories: every derivative and output to
+1e-12, and RK4 runs to 1e-12, for each model, contact law, creep law and a rough track.
+"""
+
+import numpy as np
+import pytest
+import reference_kernels as ref
+
+from hunting_ros.model import load_config
+from hunting_ros.model.equations import deriv, rates_2dcc, rates_2scc, rates_3dcc, rates_3scc
+from hunting_ros.model.integrate import rk4_steps
+from hunting_ros.model.layout import N_OUT, N_STATE, State
+from hunting_ros.model.system import pack
+
+RATES = {("2dof", "scc"): rates_2scc, ("2dof", "dcc"): rates_2dcc,
+         ("3dof", "scc"): rates_3scc, ("3dof", "dcc"): rates_3dcc}
+CASES = [(m, c, extra) for m in ("2dof", "3dof") for c in ("scc", "dcc") for extra in (
+    {}, {"creep_law": "shen_hedrick_elkins"}, {"creep_law": "polach"},
+    {"track_irregularity": "erri_low", "axle_load": 120000.0})]
+
+
+def ids(case):
+    model, contact, extra = case
+    return "-".join([model, contact, *(str(v) for v in extra.values())])
+
+
+def trajectory(config, speed, seconds=3.0):
+    """States every 5 ms of a reference run from a 6 mm start (flange contact included)."""
+    p = pack(config.replace(speed=speed))
+    s = np.zeros(N_STATE)
+    s[State.Y] = 0.006
+    work, out = np.zeros((5, N_STATE)), np.zeros(N_OUT)
+    states = []
+    for _ in range(int(seconds / 0.005)):
+        ref.rk4_steps(s, p, 0.0005, 10, work, out)
+        states.append(s.copy())
+    return p, np.array(states)
+
+
+def close(a, b, what, loose=()):
+    """Columns of a within 1e-12 of b relative to b's largest value in each; ``loose``
+    columns within 1e-11 (see the RK4 test).
+    """
+    scale = np.maximum(np.abs(b).max(axis=0), 1e-300)
+    err = np.abs(a - b) / scale
+    bound = np.full(a.shape[1], 1e-12)
+    bound[list(loose)] = 1e-11
+    worst = int(np.argmax((err / bound).max(axis=0)))
+    assert np.all(err <= bound), (f"{what}: column {worst} relative difference "
+                                  f"{err[:, worst].max():.1e}")
+
+
+@pytest.mark.parametrize("case", CASES, ids=ids)
+@pytest.mark.parametrize("speed", [15.0, 55.0])
+def test_derivatives_and_outputs_equal_the_reference(case, speed):
+    model, contact, extra = case
+    config = load_config(model=model, contact=contact, **{"track_irregularity": "none",
+                                                          **extra})
+    p, states = trajectory(config, speed)
+    got_ds, got_out, ref_ds, ref_out, fast = [], [], [], [], []
+    for s in states:
+        ds, out, ds0, out0, ds1 = (np.zeros(N_STATE), np.zeros(N_OUT), np.zeros(N_STATE),
+                                   np.zeros(N_OUT), np.zeros(N_STATE))
+        deriv(s, p, ds, out)
+        ref.deriv(s, p, ds0, out0)
+        RATES[(model, contact)](s, p, ds1)
+        got_ds.append(ds)
+        got_out.append(out)
+        ref_ds.append(ds0)
+        ref_out.append(out0)
+        fast.append(ds1)
+    close(np.array(got_ds), np.array(ref_ds), "derivative")
+    close(np.array(got_out), np.array(ref_out), "outputs")
+    assert np.array_equal(np.array(fast), np.array(got_ds)), "rates differ from deriv"
+
+
+@pytest.mark.parametrize("case", CASES, ids=ids)
+def test_rk4_runs_equal_the_reference(case):
+    """2 s from 6 mm at 55 m/s and, with stiffness substeps, at 3 m/s."""
+    model, contact, extra = case
+    config = load_config(model=model, contact=contact, **{"track_irregularity": "none",
+                                                          **extra})
+    for speed in (55.0, 3.0):
+        p = pack(config.replace(speed=speed))
+        runs = []
+        for steps in (ref.rk4_steps, rk4_steps):
+            s = np.zeros(N_STATE)
+            s[State.Y] = 0.006
+            work, out = np.zeros((5, N_STATE)), np.zeros(N_OUT)
+            path = []
+            for _ in range(40):
+                done, sub = steps(s, p, 0.0005, 100, work, out)
+                assert done == 100
+                path.append(np.append(s.copy(), sub))
+            runs.append(np.array(path))
+        assert np.array_equal(runs[0][:, -1], runs[1][:, -1]), "different substeps"
+        # x_dot and theta_dot are tiny (1e-5) differences of speed-sized terms (V + x_dot,
+        # V/r0 + theta_dot): rounding at the speed's scale is 1e-12 of them after 2 s at
+        # 3 m/s (measured 6e-12 for theta_dot, 1e-12 for x_dot, 3dof DCC)
+        close(runs[1][:, :-1], runs[0][:, :-1], f"RK4 at {speed:g} m/s",
+              loose=(State.VX, State.VSPIN))
