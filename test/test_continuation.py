@@ -276,7 +276,7 @@ class Rossler:
     def orbit(self, u, period, c, samples=200):
         count = max(samples, math.ceil(period / self.dt))
         count += -count % samples
-        out, s = np.empty((samples, 3)), np.asarray(u, float)
+        out, s = np.empty((samples, self.n)), np.asarray(u, float)
         for k in range(samples):
             out[k] = s
             s = self.steps(s, c, period / count, count // samples)
@@ -387,3 +387,81 @@ def test_sweep_both_methods_overlays_and_keeps_both_results(tmp_path, capsys):
     (tmp_path / "bad.json").write_text('{"not": "a sweep"}')
     assert cli.main(["continuation", *common, "--sweep-json", str(tmp_path / "bad.json")]) == 2
     assert "not a hunting sweep JSON file" in capsys.readouterr().err
+
+
+def test_dask_continuation_equals_the_local_one():
+    """``--scheduler``: the same cases on a Dask LocalCluster give identical branches."""
+    distributed = pytest.importorskip("distributed")
+    from hunting_ros.analysis.continuation import continuation_cases
+
+    cases = [("2dof", "scc", 0.0), ("2dof", "scc", 120000.0)]
+    local = continuation_cases(cases, seed(), 30.0, 50.0, jobs=1)
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                  dashboard_address=None) as cluster:
+        remote = continuation_cases(cases, seed(), 30.0, 50.0,
+                                    scheduler=cluster.scheduler_address)
+    assert json.dumps(remote) == json.dumps(local)
+
+
+@pytest.mark.slow
+def test_folds_move_little_with_a_halved_time_step():
+    """The saturated 3dof's two folds (above) move by less than 0.01 m/s when the RK4 step
+    is halved.
+    """
+    config = seed(model="3dof", contact="scc", axle_load=0.0, creep_law="shen_hedrick_elkins",
+                  friction_coefficient=0.15)
+    folds = []
+    for dt in (config.operating.time_step, config.operating.time_step / 2):
+        summary = summarise(continue_case(config.replace(time_step=dt), 30.0, 52.5))
+        folds.append(sorted(summary["fold_speeds_mps"]))
+    assert len(folds[0]) == len(folds[1]) == 2
+    assert np.abs(np.subtract(*folds)).max() < 0.01, folds
+
+
+class CycleWithTransverseOscillator(Rossler):
+    """A stable unit cycle (x, y) = (cos t, sin t) with a transverse linear oscillator
+    u' = mu u - w v, v' = w u + mu v: the cycle's multipliers are exp(-4 pi) (radial) and
+    exp((mu +- i w) 2 pi), so a torus bifurcation happens exactly at mu = 0 (mu in the role
+    of the speed). Phase condition y = 0.
+    """
+
+    n, y, vy, yaw = 4, 0, 1, 2
+    scales = np.ones(4)
+    w = 0.37
+
+    def steps(self, s, mu, h, count):
+        x, y, u, v = s
+        w = self.w
+
+        def f(x, y, u, v):
+            r2 = 1.0 - x * x - y * y
+            return -y + x * r2, x + y * r2, mu * u - w * v, w * u + mu * v
+        for _ in range(count):
+            k1 = f(x, y, u, v)
+            k2 = f(*(a + 0.5 * h * b for a, b in zip((x, y, u, v), k1)))
+            k3 = f(*(a + 0.5 * h * b for a, b in zip((x, y, u, v), k2)))
+            k4 = f(*(a + h * b for a, b in zip((x, y, u, v), k3)))
+            x, y, u, v = (a + h / 6 * (b + 2 * c + 2 * d + e) for a, b, c, d, e in
+                          zip((x, y, u, v), k1, k2, k3, k4))
+        return np.array([x, y, u, v])
+
+    def orbit(self, u, period, c, samples=50):
+        return super().orbit(u, period, c, samples)
+
+
+def test_a_torus_bifurcation_is_located_where_the_pair_leaves_the_unit_circle():
+    """Mu from -0.05 to 0.05: the complex pair |mu| = exp(2 pi mu) crosses 1 at mu = 0, where
+    the torus test function changes sign; located within 0.002 (the tolerance of every
+    special point), the cycle stable before and unstable after.
+    """
+    flow = CycleWithTransverseOscillator()
+    flow.dt = 0.02
+    cont = Continuation(None, -0.05, 0.05, flow=flow, step=0.01, step_max=0.02)
+    first = cont.start_from(np.array([1.0, 0.0, 0.0, 0.0]), 2 * math.pi, -0.05)
+    assert first is not None and first.stable
+    pair = first.multipliers[np.abs(first.multipliers.imag) > 1e-6]
+    assert np.allclose(np.abs(pair), math.exp(2 * math.pi * -0.05), rtol=1e-4)
+    branch = cont.follow(first, "unit cycle")
+    (torus,) = [s for s in branch.specials if s.kind == "torus"]
+    assert abs(torus.speed) < 0.002, torus
+    assert all(p.stable == (p.speed < 0) for p in branch.points if abs(p.speed) > 0.003)

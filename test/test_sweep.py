@@ -159,3 +159,26 @@ def test_ramp_on_the_shipped_irregular_track_agrees_with_the_perfect_one(vh):
     assert 0.0 < found["erri_low"]["forced_envelope"] < 0.2 * found["erri_low"]["envelope"][0]
     assert found["none"]["collapse_speed"] == pytest.approx(45.7, abs=0.5)
     assert abs(found["erri_low"]["collapse_speed"] - found["none"]["collapse_speed"]) < 1.0
+
+
+@pytest.mark.parametrize("model,contact", [("2dof", "scc"), ("3dof", "dcc")])
+def test_lanes_equal_single_runs_bit_for_bit(model, contact):
+    """Batched runs (issue 13): speeds stepped together as lanes over numba's threads give
+    exactly the single runs, for raw traces and for whole sweep points (extensions,
+    failures and all).
+    """
+    from hunting_ros.analysis.sweep import run_points
+    from hunting_ros.model import trace, trace_lanes
+
+    speeds = [20.0, 46.0, 47.5, 55.0]
+    configs = [load_config(model=model, contact=contact, speed=v, track_irregularity="none")
+               for v in speeds]
+    for threads in (0, 2, 1):
+        lanes = trace_lanes(configs, 3.0, 0.01, 0.004, threads=threads)
+        for config, lane in zip(configs, lanes):
+            single = trace(config, 3.0, 0.01, 0.004)
+            for key in ("y", "yaw", "vy", "vyaw", "speed", "state"):
+                assert np.array_equal(getattr(lane, key), getattr(single, key)), key
+    case = Case(model, contact, 0.0)
+    together = run_points(FLAT, case, speeds, "large", 6.0, threads=0)
+    assert together == [run_point(FLAT, case, v, "large", 6.0) for v in speeds]

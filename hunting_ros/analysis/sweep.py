@@ -25,7 +25,7 @@ from typing import Any
 
 import numpy as np
 
-from ..model.integrate import Trace, trace
+from ..model.integrate import Trace, trace, trace_lanes
 from ..model.linear import hunting_mode
 from ..model.params import Config, from_flat, to_flat
 from .critical_speed import linear_critical_speed
@@ -61,32 +61,76 @@ def _config(flat: dict, case: Case, **extra: Any) -> Config:
 
 
 MAX_EXTENSIONS = 3  # a run not yet at rest or settled is extended up to 3 more durations
+LANES_PER_TASK = 16  # speeds per Dask task of a sweep (lanes of one run_points call)
 
 
 def run_point(flat: dict, case: Case, speed: float, branch: str, duration: float) -> dict:
-    """Simulate one point of a sweep and measure its steady state (JSON point object).
+    """Simulate one point of a sweep and measure its steady state (JSON point object);
+    :func:`run_points` with one speed.
+    """
+    return run_points(flat, case, [speed], branch, duration)[0]
+
+
+def run_points(flat: dict, case: Case, speeds: Sequence[float], branch: str,
+               duration: float, threads: int = 1) -> list[dict]:
+    """Simulate the points of one case and branch at ``speeds``, stepped together as lanes
+    (``model.trace_lanes``: each lane equals its own run bit for bit; over ``threads`` of
+    numba's threads, 0 for all, 1 for none), and measure each steady state (JSON point
+    objects, in ``speeds`` order).
 
     A run that has not converged (rest, settled or a geometric decay) after ``duration`` is
     continued, up to MAX_EXTENSIONS more times (near bifurcations the transients are
-    slow); an irregular one only once.
+    slow); an irregular one only once. Lanes that are done drop out of the next round.
     """
-    config = _config(flat, case, speed=speed)
-    point = {"speed_mps": float(speed), "branch": branch}
-    unstable = hunting_mode(config, speed).damping_rate > 0.0  # centred motion unstable
-    chunks, state, y0 = [], None, BRANCH_Y0[branch]
+    configs = [_config(flat, case, speed=v) for v in speeds]
+    unstable = [hunting_mode(c, v).damping_rate > 0.0 for c, v in zip(configs, speeds)]
+    chunks: list[list[Trace]] = [[] for _ in speeds]
+    results: list[dict | None] = [None] * len(speeds)
+    active = list(range(len(speeds)))
     for _ in range(MAX_EXTENSIONS + 1):
-        part = trace(config, duration, SAMPLE_DT, y0, state)
-        chunks.append(part)
-        state = part.state
-        if not part.success:
-            return {**point, "max_abs_y_m": None, "max_abs_psi_rad": None, "y_peaks_m": [],
-                    "frequency_hz": None, "flange_contact": None, "steady": "failed",
-                    "hunting": False, "simulated_s": len(chunks) * duration}
-        run = Trace.concatenate(chunks)
-        st = steady_state(run.y, SAMPLE_DT)
-        to_rest = st.status == "decaying" and unstable  # impossible: it nears a cycle
-        if (st.converged and not to_rest) or (st.status == "irregular" and len(chunks) >= 2):
-            break  # irregular (chaos, beating) once confirmed: more time will not settle it
+        parts = trace_lanes([configs[i] for i in active], duration, SAMPLE_DT,
+                            BRANCH_Y0[branch], [chunks[i][-1].state if chunks[i] else None
+                                                for i in active], threads)
+        still = []
+        for i, part in zip(active, parts):
+            chunks[i].append(part)
+            done = _point_done(chunks[i], unstable[i])
+            if done is None:
+                still.append(i)
+            else:
+                results[i] = _point_result(configs[i], float(speeds[i]), branch, chunks[i],
+                                           done, unstable[i], duration)
+        active = still
+        if not active:
+            break
+    for i in active:  # not converged after every extension: measured as they are
+        results[i] = _point_result(configs[i], float(speeds[i]), branch, chunks[i],
+                                   steady_state(Trace.concatenate(chunks[i]).y, SAMPLE_DT),
+                                   unstable[i], duration)
+    return results
+
+
+def _point_done(chunks: list[Trace], unstable: bool):
+    """The steady state of a lane's run if it is done (converged, irregular twice or
+    failed: then None for the status), else None to continue it.
+    """
+    if not chunks[-1].success:
+        return "failed"
+    st = steady_state(Trace.concatenate(chunks).y, SAMPLE_DT)
+    to_rest = st.status == "decaying" and unstable  # impossible: it nears a cycle
+    if (st.converged and not to_rest) or (st.status == "irregular" and len(chunks) >= 2):
+        return st  # irregular (chaos, beating) once confirmed: more time will not settle it
+    return None
+
+
+def _point_result(config: Config, speed: float, branch: str, chunks: list[Trace], st,
+                  unstable: bool, duration: float) -> dict:
+    point = {"speed_mps": speed, "branch": branch}
+    if isinstance(st, str):  # failed
+        return {**point, "max_abs_y_m": None, "max_abs_psi_rad": None, "y_peaks_m": [],
+                "frequency_hz": None, "flange_contact": None, "steady": "failed",
+                "hunting": False, "simulated_s": len(chunks) * duration}
+    run = Trace.concatenate(chunks)
     y, yaw, vy = run.y, run.yaw, run.vy
     part = slice(st.start, None)
     y_max = float(np.abs(y[part]).max())
@@ -334,18 +378,30 @@ def sweep(cases: Sequence[Case], speeds: Sequence[float], duration: float = 20.0
     if not keep_track:
         flat["track_irregularity"] = "none"
     speeds = [float(v) for v in speeds]
-    tasks = [(run_point, (flat, case, v, branch, duration))
-             for case in cases for v in speeds for branch in ("small", "large")]
-    total = [len(tasks)]
+    # the points of one case and branch step together as lanes (run_points): locally in
+    # this process over `jobs` of numba's threads (faster than a process per point,
+    # bench_sweep.py), on Dask in groups per task (fewer, larger tasks)
+    size = max(1, min(LANES_PER_TASK, len(speeds))) if scheduler else max(1, len(speeds))
+    groups = [speeds[k:k + size] for k in range(0, len(speeds), size)]
+    threads = 1 if scheduler else max(1, jobs)
+    tasks = [(run_points, (flat, case, group, branch, duration, threads))
+             for case in cases for branch in ("small", "large") for group in groups]
+    total = [len(cases) * 2 * len(speeds)]
 
     def tick(n):
         if progress:
             progress(n, total[0])
 
-    grid = run_tasks(tasks, jobs, scheduler, tick)
-    per_case = len(speeds) * 2
-    results = [CaseResult(case, grid[i * per_case:(i + 1) * per_case])
-               for i, case in enumerate(cases)]
+    lanes = run_tasks(tasks, 1, scheduler, lambda n: None,
+                      on_result=lambda i, out: tick(len(out)))
+    results = []
+    per_case = 2 * len(groups)
+    for i, case in enumerate(cases):
+        points = [p for out in lanes[i * per_case:(i + 1) * per_case] for p in out]
+        by_branch = {b: [p for p in points if p["branch"] == b] for b in ("small", "large")}
+        # the order of the per-point tasks before: speed-major, small then large
+        results.append(CaseResult(case, [by_branch[b][k] for k in range(len(speeds))
+                                         for b in ("small", "large")]))
     # round 2: refinements inside the bracketing intervals, and the ramps (all in parallel)
     extra: list[tuple[int, str, tuple]] = []
     for i, res in enumerate(results):

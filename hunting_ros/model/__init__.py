@@ -24,9 +24,9 @@ if "NUMBA_CACHE_DIR" not in os.environ:
 
     numba.config.CACHE_DIR = str(_numba_cache_dir())
 
-from .integrate import SimulationResult, Stepper, Trace, simulate, trace  # noqa: E402
+from .integrate import SimulationResult, Stepper, Trace, simulate, trace, trace_lanes  # noqa: E402
 from .outputs import Snapshot  # noqa: E402
 from .params import Config, ParameterError, load_config  # noqa: E402
 
 __all__ = ["Config", "ParameterError", "SimulationResult", "Snapshot", "Stepper", "Trace",
-           "load_config", "simulate", "trace"]
+           "load_config", "simulate", "trace", "trace_lanes"]

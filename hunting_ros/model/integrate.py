@@ -15,7 +15,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from numba import njit
+from numba import njit, prange
 
 from .equations import deriv, rates_2dcc, rates_2scc, rates_3dcc, rates_3scc, track_at
 from .layout import N_OUT, N_STATE, Out, P, State
@@ -171,6 +171,20 @@ def rk4_record(s, p, dt, n_samples, every, speed_rate, work, out, rec):
     return n_samples
 
 
+@njit(cache=True, parallel=True)
+def rk4_record_lanes(states, ps, dt, n_samples, every, work, out, rec, done):
+    """:func:`rk4_record` (constant speed) on independent lanes, one per row of ``states``
+    and ``ps`` (e.g. the speeds of a sweep), spread over numba's threads: each lane runs
+    exactly the single-run code, so it equals a run of its own bit for bit.
+
+    :param work: (lanes, 5, N_STATE); :param out: (lanes, N_OUT)
+    :param rec: (lanes, n_samples, 5); ``done[lane]`` gets the samples recorded
+    """
+    for lane in prange(states.shape[0]):
+        done[lane] = rk4_record(states[lane], ps[lane], dt, n_samples, every, 0.0,
+                                work[lane], out[lane], rec[lane])
+
+
 def initial_state(y0: float = 0.0) -> np.ndarray:
     """State at rest on the centre line but for a lateral offset ``y0`` [m]."""
     s = np.zeros(N_STATE)
@@ -304,6 +318,38 @@ def trace(config: Config, duration: float, sample_dt: float, y0: float = 0.0,
                       np.zeros(N_OUT), rec)
     return Trace(rec[:done, 0], rec[:done, 1], rec[:done, 2], rec[:done, 3], rec[:done, 4],
                  s, done == n)
+
+
+def trace_lanes(configs: list[Config], duration: float, sample_dt: float, y0: float = 0.0,
+                states: list[np.ndarray | None] | None = None,
+                threads: int = 0) -> list[Trace]:
+    """:func:`trace` (constant speed) of several configurations of one model stepped
+    together over ``threads`` of numba's threads (0: all of them; :func:`rk4_record_lanes`);
+    each result equals its own ``trace`` exactly. With ``threads`` 1 (inside worker
+    processes, which are parallel already) the lanes are traced one after the other, which
+    is as fast. The configurations share the time step and the packed length (one track).
+    """
+    states = states or [None] * len(configs)
+    if threads == 1 or len(configs) == 1:
+        return [trace(c, duration, sample_dt, y0, st) for c, st in zip(configs, states)]
+    import numba
+
+    most = numba.config.NUMBA_NUM_THREADS
+    numba.set_num_threads(most if threads <= 0 else min(threads, most))
+    packed = [pack(c) for c in configs]
+    if len({len(q) for q in packed}) > 1 or len({c.operating.time_step for c in configs}) > 1:
+        raise ParameterError("trace_lanes: lanes must share the time step and the track")
+    dt = configs[0].operating.time_step
+    every = max(1, int(round(sample_dt / dt)))
+    n = int(round(duration / (every * dt)))
+    lanes = len(configs)
+    s = np.array([initial_state(y0) if st is None else st.copy() for st in states])
+    rec = np.zeros((lanes, n, len(RECORD_COLUMNS) + 1))
+    done = np.zeros(lanes, dtype=np.int64)
+    rk4_record_lanes(s, np.array(packed), dt, n, every, np.zeros((lanes, 5, N_STATE)),
+                     np.zeros((lanes, N_OUT)), rec, done)
+    return [Trace(r[:k, 0], r[:k, 1], r[:k, 2], r[:k, 3], r[:k, 4], s[i], k == n)
+            for i, (r, k) in enumerate(zip(rec, done))]
 
 
 @dataclass(frozen=True)
