@@ -312,7 +312,7 @@ def test_period_doubling_is_located_and_the_period_two_branch_followed():
     assert abs(pd.speed - 2.832) < 0.005, pd
     beyond = [p for p in main.points if p.speed > 2.9]
     assert beyond and all(not p.stable and p.multipliers.real.min() < -1.0 for p in beyond)
-    start = cont.period_two_start(pd, near(main, pd.speed))
+    start = cont.period_two_start(near(main, pd.speed))
     assert start is not None
     two = cont.follow(start, "period 2", 2)
     point = near(two, 3.2)

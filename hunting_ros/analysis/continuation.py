@@ -28,13 +28,15 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..model.linear import hopf_speed
-from ..model.params import Config
+from ..model.linear import HopfSearch, hopf_speed
+from ..model.params import Config, from_flat, to_flat
 from ..model.periodic import Flow
+from .sweep import _r, run_tasks
 
 START_AMPLITUDE = 1e-4  # [m] of y on the first cycle beside the Hopf point
 FD_STEP = 1e-6  # forward-difference step in scaled units
-TOLERANCE = 1e-9  # Newton: residual and step, scaled
+STEP_TOL = 1e-8  # Newton converged: the step below this and the residual below RESIDUAL_TOL
+RESIDUAL_TOL = 1e-6  # (scaled units: about 1 nm)
 LOCATE_TOL = 0.002  # [m/s] special points located to this
 
 
@@ -133,10 +135,9 @@ class Continuation:
         return np.concatenate([(end - u) / self.scale[:self.n],
                                [u[self.flow.vy] / self.scale[self.flow.vy]]])
 
-    def jacobian(self, w: np.ndarray, r0: np.ndarray | None = None
-                 ) -> tuple[np.ndarray, np.ndarray]:
+    def jacobian(self, w: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(residual, its Jacobian by forward differences)."""
-        r0 = self.residual(w) if r0 is None else r0
+        r0 = self.residual(w)
         jac = np.empty((self.n + 1, self.n + 2))
         for j in range(self.n + 2):
             dw = w.copy()
@@ -159,7 +160,7 @@ class Continuation:
             except np.linalg.LinAlgError:
                 return None
             w = w + delta
-            if np.linalg.norm(delta) < TOLERANCE * 10 and np.linalg.norm(r) < 1e-6:
+            if np.linalg.norm(delta) < STEP_TOL and np.linalg.norm(r) < RESIDUAL_TOL:
                 r, jac = self.jacobian(w)
                 return w, jac, iteration
             if np.linalg.norm(delta) > 10.0:
@@ -279,14 +280,15 @@ class Continuation:
         arc = float(np.linalg.norm(self._pack(b) - w_a))
         for kind in ta:
             if ta[kind] * tb[kind] < 0.0:
-                special = self._locate(kind, w_a, tangent_a, arc, ta[kind], tb[kind], a, b)
-                found.append(SpecialPoint(special.kind, special.speed, special.period,
-                                          special.amplitude_y, a.stable or b.stable))
+                found.append(self._locate(kind, w_a, tangent_a, arc, ta[kind], tb[kind], b,
+                                          a.stable or b.stable))
         return found
 
     def _locate(self, kind: str, w_a: np.ndarray, tangent: np.ndarray, arc: float,
-                fa: float, fb: float, a: CyclePoint, b: CyclePoint) -> SpecialPoint:
-        """Secant (regula falsi) on the arclength between a and b for the test function."""
+                fa: float, fb: float, b: CyclePoint, beside_stable: bool) -> SpecialPoint:
+        """Secant (regula falsi) on the arclength from ``w_a`` to the point ``b`` for the
+        test function ``kind`` (values ``fa``, ``fb`` at the ends).
+        """
         lo, hi, f_lo, f_hi = 0.0, arc, fa, fb
         best = b
         for _ in range(20):
@@ -308,14 +310,14 @@ class Continuation:
             if abs(self._unpack(w_a + hi * tangent)[2] - self._unpack(w_a + lo * tangent)[2]) \
                     < LOCATE_TOL:
                 break
-        return SpecialPoint(kind, best.speed, best.period, best.amplitude_y)
+        return SpecialPoint(kind, best.speed, best.period, best.amplitude_y, beside_stable)
 
-    def period_two_start(self, at: SpecialPoint, near: CyclePoint) -> CyclePoint | None:
+    def period_two_start(self, near: CyclePoint) -> CyclePoint | None:
         """The first cycle of the period-2 branch born at a period doubling: the period-1
-        cycle there displaced along the eigenvector of the multiplier -1.
+        cycle ``near`` it displaced along the eigenvector of the multiplier -1.
         """
         w = self._pack(near)
-        r, jac = self.jacobian(w)
+        _, jac = self.jacobian(w)
         monodromy = jac[:self.n, :self.n] + np.eye(self.n)
         values, vectors = np.linalg.eig(monodromy)
         k = int(np.argmin(np.abs(values + 1.0)))
@@ -339,9 +341,14 @@ class Continuation:
 
 def continue_case(config: Config, speed_min: float, speed_max: float,
                   period_two: bool = True, step_max: float = 0.5,
-                  progress: Callable[[float], None] | None = None) -> list[Branch]:
-    """The hunting branch from the Hopf point (and period-2 branches born on it)."""
-    found = hopf_speed(config, own_law=True)  # the followed model's own Hopf point
+                  progress: Callable[[float], None] | None = None,
+                  found: HopfSearch | None = None) -> list[Branch]:
+    """The hunting branch from the Hopf point (and period-2 branches born on it).
+
+    :param found: the model's own Hopf point (``hopf_speed(config, own_law=True)``) if the
+        caller has it
+    """
+    found = found or hopf_speed(config, own_law=True)  # the followed model's own Hopf point
     if found.speed is None:  # a result (no hunting in the scan), not a failure
         return [Branch("period 1", 1, [], [], True, f"no Hopf point: {found.message}")]
     if found.speed > speed_max:
@@ -361,16 +368,12 @@ def continue_case(config: Config, speed_min: float, speed_max: float,
     if period_two:
         for special in [s for s in main.specials if s.kind == "period_doubling"]:
             near = min(main.points, key=lambda p: abs(p.speed - special.speed))
-            start = cont.period_two_start(special, near)
+            start = cont.period_two_start(near)
             if start is None:
                 main.message += f"; no period-2 branch found at {special.speed:.2f} m/s"
                 continue
             branches.append(cont.follow(start, f"period 2 from {special.speed:.2f} m/s", 2))
     return branches
-
-
-def _round(value: float | None) -> float | None:
-    return None if value is None else round(value, 4)
 
 
 def summarise(branches: Sequence[Branch]) -> dict:
@@ -414,18 +417,19 @@ def run_continuation(flat: dict, model: str, contact: str, axle_load: float,
     """One case as plain data (for local processes or Dask, like the sweep's points):
     the JSON object of ``hunting continuation``, on the seed's perfect track.
     """
-    from ..model.params import from_flat
-
     config = from_flat({**flat, "model": model, "contact": contact, "axle_load": axle_load,
                         "track_irregularity": "none"})
-    branches = continue_case(config, speed_min, speed_max, period_two, progress=progress)
+    own = hopf_speed(config, own_law=True)
+    # what `critical-speed` reports (the linear law's linearisation, MODEL.md 11)
+    linear = own if config.creep.creep_law == "linear" else hopf_speed(config)
+    branches = continue_case(config, speed_min, speed_max, period_two, progress=progress,
+                             found=own)
     return {"model": model, "contact": contact, "axle_load_n": axle_load,
             "creep_law": config.creep.creep_law,
             "friction_coefficient": config.creep.friction_coefficient,
             "speed_min_mps": speed_min, "speed_max_mps": speed_max,
             "time_step_s": config.operating.time_step,
-            # what `critical-speed` reports (the linear law's linearisation, MODEL.md 11)
-            "linear_critical_speed_mps": _round(hopf_speed(config).speed),
+            "linear_critical_speed_mps": _r(linear.speed),
             **summarise(branches),
             "branches": [b.as_json() for b in branches]}
 
@@ -439,9 +443,6 @@ def continuation_cases(cases: Sequence[tuple[str, str, float]], config: Config,
     ``jobs`` processes or on a Dask scheduler (one range's worth as each case ends);
     results in case order.
     """
-    from ..model.params import to_flat
-    from .sweep import run_tasks
-
     flat = to_flat(config)
     span = speed_max - speed_min
     total = span * len(cases)

@@ -3,7 +3,7 @@ Stability maps: critical speeds over a grid of one or two schema parameters (``h
 
 Each grid point is one configuration (the config file, ``--set``, then the grid's values)
 of one model and contact on the seed's perfect track. Its linear critical speed is the
-same search as ``hunting critical-speed`` (``critical_speed.linear_critical_speed``); on
+same search as ``hunting critical-speed`` (``model.linear.hopf_speed``); on
 request also the nonlinear one, by the one-run ramp (``sweep.run_ramp``) or by
 continuation (``continuation.run_continuation``'s lowest stable cycle). Points run
 serially, on local processes or on a Dask scheduler (``sweep.run_tasks``) with identical
@@ -23,9 +23,11 @@ from pathlib import Path
 
 import numpy as np
 
+from ..model.linear import hopf_speed
 from ..model.params import Config, ParameterError, check, from_flat, to_flat
 from ..model.schema import BY_NAME
-from .critical_speed import linear_critical_speed
+from .continuation import run_continuation
+from .sweep import Case, _r, run_ramp, run_tasks
 
 NONLINEAR = ("none", "ramp", "continuation")
 MAX_POINTS = 100_000  # a grid beyond this is surely a typo
@@ -90,10 +92,10 @@ def map_point(flat: dict, model: str, contact: str, values: dict, nonlinear: str
     """One grid point as plain data (for local processes or Dask)."""
     config = from_flat({**flat, "model": model, "contact": contact,
                         "track_irregularity": "none", **values})
-    linear = linear_critical_speed(config)
+    linear = hopf_speed(config)  # what critical-speed reports (its result minus f_ij)
     point = {"values": values,
-             "linear_critical_speed_mps": _round(linear.speed),
-             "hunting_frequency_hz": _round(linear.frequency),
+             "linear_critical_speed_mps": _r(linear.speed),
+             "hunting_frequency_hz": _r(linear.frequency),
              "message": linear.message}
     if nonlinear == "none":
         return point
@@ -105,23 +107,15 @@ def map_point(flat: dict, model: str, contact: str, values: dict, nonlinear: str
         return point
     here = to_flat(config)
     if nonlinear == "ramp":
-        from .sweep import Case, run_ramp
-
         ramp = run_ramp(here, Case(model, contact, config.operating.axle_load), speed_max,
                         speed_min, linear.speed)
-        point["nonlinear_critical_speed_mps"] = _round(ramp["collapse_speed"])
+        point["nonlinear_critical_speed_mps"] = _r(ramp["collapse_speed"])
     else:
-        from .continuation import run_continuation
-
         case = run_continuation(here, model, contact, config.operating.axle_load, speed_min,
                                 speed_max, period_two=False)
         point["nonlinear_critical_speed_mps"] = case["nonlinear_critical_speed_mps"]
         point["hopf_type"] = case["hopf_type"]
     return point
-
-
-def _round(value: float | None) -> float | None:
-    return None if value is None else round(float(value), 4)
 
 
 def grid(axes: Sequence[Axis]) -> list[dict]:
@@ -242,8 +236,6 @@ def stability_map(config: Config, model: str, contact: str, axes: Sequence[Axis]
         total = len(combos) + 1
         if progress:
             progress(total - len(todo), total)
-        from .sweep import run_tasks
-
         tasks = [(map_point, (flat, model, contact, c, nonlinear, speed_min, speed_max))
                  for c in todo]
         run_tasks(tasks, jobs, scheduler, (lambda n: progress(n, total)) if progress else None,

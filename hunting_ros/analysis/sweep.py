@@ -87,50 +87,45 @@ def run_points(flat: dict, case: Case, speeds: Sequence[float], branch: str,
     chunks: list[list[Trace]] = [[] for _ in speeds]
     results: list[dict | None] = [None] * len(speeds)
     active = list(range(len(speeds)))
-    for _ in range(MAX_EXTENSIONS + 1):
+    for extension in range(MAX_EXTENSIONS + 1):
         parts = trace_lanes([configs[i] for i in active], duration, SAMPLE_DT,
                             BRANCH_Y0[branch], [chunks[i][-1].state if chunks[i] else None
                                                 for i in active], threads)
         still = []
         for i, part in zip(active, parts):
             chunks[i].append(part)
-            done = _point_done(chunks[i], unstable[i])
-            if done is None:
+            run = Trace.concatenate(chunks[i])
+            st = steady_state(run.y, SAMPLE_DT) if part.success else None
+            if st is not None and extension < MAX_EXTENSIONS and not _done(st, unstable[i],
+                                                                          len(chunks[i])):
                 still.append(i)
-            else:
-                results[i] = _point_result(configs[i], float(speeds[i]), branch, chunks[i],
-                                           done, unstable[i], duration)
+                continue
+            # done, failed, or not converged after every extension: measured as it is
+            results[i] = _point_result(configs[i], float(speeds[i]), branch, run, st,
+                                       unstable[i], len(chunks[i]) * duration)
         active = still
         if not active:
             break
-    for i in active:  # not converged after every extension: measured as they are
-        results[i] = _point_result(configs[i], float(speeds[i]), branch, chunks[i],
-                                   steady_state(Trace.concatenate(chunks[i]).y, SAMPLE_DT),
-                                   unstable[i], duration)
     return results
 
 
-def _point_done(chunks: list[Trace], unstable: bool):
-    """The steady state of a lane's run if it is done (converged, irregular twice or
-    failed: then None for the status), else None to continue it.
+def _done(st, unstable: bool, n_chunks: int) -> bool:
+    """Whether a run's steady state ``st`` needs no more time: converged (but not
+    'decaying' to rest where the centred motion is unstable: it nears a cycle), or irregular
+    twice (chaos, beating: more time will not settle it).
     """
-    if not chunks[-1].success:
-        return "failed"
-    st = steady_state(Trace.concatenate(chunks).y, SAMPLE_DT)
-    to_rest = st.status == "decaying" and unstable  # impossible: it nears a cycle
-    if (st.converged and not to_rest) or (st.status == "irregular" and len(chunks) >= 2):
-        return st  # irregular (chaos, beating) once confirmed: more time will not settle it
-    return None
+    to_rest = st.status == "decaying" and unstable
+    return (st.converged and not to_rest) or (st.status == "irregular" and n_chunks >= 2)
 
 
-def _point_result(config: Config, speed: float, branch: str, chunks: list[Trace], st,
-                  unstable: bool, duration: float) -> dict:
+def _point_result(config: Config, speed: float, branch: str, run: Trace, st,
+                  unstable: bool, simulated: float) -> dict:
+    """The JSON point object of a finished run and its steady state (None: it failed)."""
     point = {"speed_mps": speed, "branch": branch}
-    if isinstance(st, str):  # failed
+    if st is None:
         return {**point, "max_abs_y_m": None, "max_abs_psi_rad": None, "y_peaks_m": [],
                 "frequency_hz": None, "flange_contact": None, "steady": "failed",
-                "hunting": False, "simulated_s": len(chunks) * duration}
-    run = Trace.concatenate(chunks)
+                "hunting": False, "simulated_s": simulated}
     y, yaw, vy = run.y, run.yaw, run.vy
     part = slice(st.start, None)
     y_max = float(np.abs(y[part]).max())
@@ -152,7 +147,7 @@ def _point_result(config: Config, speed: float, branch: str, chunks: list[Trace]
             "flange_contact": bool(hunting and y_max > config.wheelset.delta),
             "steady": st.status,
             "hunting": bool(hunting),
-            "simulated_s": len(chunks) * duration}
+            "simulated_s": simulated}
 
 
 RAMP_FAST = -0.5  # [m/s^2] from the top speed down to V_H + RAMP_SLOW_FROM

@@ -128,7 +128,7 @@ def _deriv2(s, p, ds, out, dcc, want_out):
     law = int(p[P.CREEP_LAW])
     normal = 0.0  # seed Eq. 13 with z_ddot = 0, no roll; not needed by the linear SCC rates
     if dcc or law != LINEAR or want_out:
-        normal = 0.5 * weight / math.cos(p[P.DELTA0])
+        normal = 0.5 * weight / p[P.COS_DELTA0]
     # equal loads and one yaw angle: the right wheel's coefficients are the left one's
     f11, f12, f22, f33, a_ax, b_ax = _coefficients(p, dcc, normal,
                                                   _shape(p, math.cos(2.0 * yaw_r), dcc))
@@ -188,9 +188,10 @@ def _deriv2(s, p, ds, out, dcc, want_out):
         # (linearised; they sum to grav_y), the flange force on the flanging wheel;
         # sum Y = m y_dd - susp_y
         half = 0.5 * p[P.SW_GRAV] * weight
-        out[Out.Y_L] = fy - half * (math.tan(p[P.DELTA0]) + kphi * y_r) - (
+        tan_d0 = p[P.SIN_DELTA0] / p[P.COS_DELTA0]
+        out[Out.Y_L] = fy - half * (tan_d0 + kphi * y_r) - (
             flange if y_r > 0.0 else 0.0)
-        out[Out.Y_R] = fy + half * (math.tan(p[P.DELTA0]) - kphi * y_r) - (
+        out[Out.Y_R] = fy + half * (tan_d0 - kphi * y_r) - (
             flange if y_r < 0.0 else 0.0)
         out[Out.Q_L] = 0.5 * weight
         out[Out.Q_R] = 0.5 * weight

@@ -16,9 +16,10 @@ import math
 import numpy as np
 
 from .integrate import rk4_steps
-from .layout import N_OUT, N_STATE, Out, P, State
-from .linear import equilibrium, jacobian, reduced_states
+from .layout import N_OUT, N_STATE, P, State
+from .linear import equilibrium, jacobian, perfect_track, reduced_states
 from .params import Config
+from .system import pack
 
 # the continuation's units of the reduced coordinates (m, rad, m/s, rad/s) and of T and V
 SCALES = {"x": 1e-4, "y": 1e-3, "yaw": 1e-3, "vx": 1e-3, "vy": 1e-2, "vyaw": 1e-2,
@@ -34,7 +35,8 @@ class Flow:
     (flange clearance, inf for none), ``max_amplitude``, ``__call__``, ``orbit``,
     ``equilibrium`` and ``hopf_mode``.
 
-    :param config: the wheelset (its track is ignored: the perfect one is used)
+    :param config: the wheelset, with its creep law (its track is ignored: the perfect
+        one is used)
     """
 
     period_scale = 0.1  # [s]
@@ -42,14 +44,12 @@ class Flow:
     max_amplitude = 0.03  # [m] of y: a branch is not followed beyond
 
     def __init__(self, config: Config) -> None:
-        if config.track.track_irregularity != "none":
-            config = config.replace(track_irregularity="none")
-        from .system import pack
-
+        config = perfect_track(config, own_law=True)
         self.config = config
         self.p = pack(config)
         self.dt = config.operating.time_step
         self.states = reduced_states(config)
+        self._index = list(self.states)  # positions of the reduced state in the full one
         self.labels = tuple(s.name.lower() for s in self.states)
         self.n = len(self.states)
         self.y = self.states.index(State.Y)
@@ -61,7 +61,7 @@ class Flow:
 
     def _full(self, u: np.ndarray) -> np.ndarray:
         s = np.zeros(N_STATE)
-        s[list(self.states)] = u
+        s[self._index] = u
         return s
 
     def __call__(self, u: np.ndarray, period: float, speed: float) -> np.ndarray:
@@ -74,7 +74,7 @@ class Flow:
         done, _ = rk4_steps(s, self.p, period / steps, steps, self._work, self._out)
         if done != steps:
             return np.full(self.n, np.nan)
-        return s[list(self.states)]
+        return s[self._index]
 
     def orbit(self, u: np.ndarray, period: float, speed: float, samples: int = 400
               ) -> np.ndarray:
@@ -86,26 +86,14 @@ class Flow:
         per = steps // samples
         out = np.empty((samples, self.n))
         for k in range(samples):
-            out[k] = s[list(self.states)]
+            out[k] = s[self._index]
             rk4_steps(s, self.p, period / steps, per, self._work, self._out)
         return out
-
-    def flange_force_over(self, u: np.ndarray, period: float, speed: float) -> float:
-        """Largest flange force along the orbit [N] (0: no flange contact)."""
-        from .equations import deriv
-
-        ds = np.zeros(N_STATE)
-        self.p[P.SPEED] = speed
-        largest = 0.0
-        for row in self.orbit(u, period, speed):
-            deriv(self._full(row), self.p, ds, self._out)
-            largest = max(largest, abs(float(self._out[Out.FLANGE])))
-        return largest
 
     def equilibrium(self, speed: float) -> np.ndarray:
         """The centred equilibrium's reduced state at ``speed``."""
         self.p[P.SPEED] = speed
-        return equilibrium(self.config, self.p)[list(self.states)]
+        return equilibrium(self.config, self.p)[self._index]
 
     def hopf_mode(self, speed: float) -> tuple[np.ndarray, float]:
         """Eigenvector (complex, reduced) and angular frequency of the least stable
