@@ -1,6 +1,7 @@
 """The specialised kernels (issue 13) against the frozen reference of the kernels before
 it (test/reference_kernels.py), on the same trajectories: every derivative and output to
-1e-12, and RK4 runs to 1e-12, for each model, contact law, creep law and a rough track.
+1e-12, and RK4 runs to 1e-12, for each model, contact law, creep law and a rough track;
+and the shape table of the DCC kernels against the formulas.
 """
 
 import numpy as np
@@ -10,7 +11,7 @@ import reference_kernels as ref
 from hunting_ros.model import load_config
 from hunting_ros.model.equations import deriv, rates_2dcc, rates_2scc, rates_3dcc, rates_3scc
 from hunting_ros.model.integrate import rk4_steps
-from hunting_ros.model.layout import N_OUT, N_STATE, State
+from hunting_ros.model.layout import N_OUT, N_STATE, P, State
 from hunting_ros.model.system import pack
 
 RATES = {("2dof", "scc"): rates_2scc, ("2dof", "dcc"): rates_2dcc,
@@ -38,17 +39,18 @@ def trajectory(config, speed, seconds=3.0):
     return p, np.array(states)
 
 
-def close(a, b, what, loose=()):
-    """Columns of a within 1e-12 of b relative to b's largest value in each; ``loose``
-    columns within 1e-11 (see the RK4 test).
+def close(a, b, what, scale=None):
+    """Columns of a within 1e-12 of b relative to b's largest value in each, or to
+    ``scale`` (one per column) where given.
     """
-    scale = np.maximum(np.abs(b).max(axis=0), 1e-300)
+    if scale is None:
+        scale = np.abs(b).max(axis=0)
+    scale = np.maximum(scale, 1e-300)
     err = np.abs(a - b) / scale
-    bound = np.full(a.shape[1], 1e-12)
-    bound[list(loose)] = 1e-11
-    worst = int(np.argmax((err / bound).max(axis=0)))
-    assert np.all(err <= bound), (f"{what}: column {worst} relative difference "
+    worst = int(np.argmax(err.max(axis=0)))
+    assert np.all(err <= 1e-12), (f"{what}: column {worst} relative difference "
                                   f"{err[:, worst].max():.1e}")
+    return err.max(axis=0)
 
 
 @pytest.mark.parametrize("case", CASES, ids=ids)
@@ -95,8 +97,11 @@ def test_rk4_runs_equal_the_reference(case):
                 path.append(np.append(s.copy(), sub))
             runs.append(np.array(path))
         assert np.array_equal(runs[0][:, -1], runs[1][:, -1]), "different substeps"
-        # x_dot and theta_dot are tiny (1e-5) differences of speed-sized terms (V + x_dot,
-        # V/r0 + theta_dot): rounding at the speed's scale is 1e-12 of them after 2 s at
-        # 3 m/s (measured 6e-12 for theta_dot, 1e-12 for x_dot, 3dof DCC)
-        close(runs[1][:, :-1], runs[0][:, :-1], f"RK4 at {speed:g} m/s",
-              loose=(State.VX, State.VSPIN))
+        # x_dot and theta_dot are perturbations of the rolling V + x_dot and V/r0 +
+        # theta_dot (1e-5 of them): compared at that scale, which one rounding of the
+        # rolling rate already moves 1e-11 of theta_dot's own largest value at 3 m/s
+        ref_run = runs[0][:, :-1]
+        scale = np.abs(ref_run).max(axis=0)
+        scale[State.VX] += speed
+        scale[State.VSPIN] += speed / p[P.R0]
+        close(runs[1][:, :-1], ref_run, f"RK4 at {speed:g} m/s", scale)

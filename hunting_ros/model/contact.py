@@ -7,6 +7,7 @@ The exact Hertz coefficients use complete elliptic integrals by the arithmetic-g
 mean, checked against ``scipy.special`` in the tests.
 """
 
+import functools
 import math
 
 import numpy as np
@@ -172,3 +173,100 @@ def creep_coefficients(a_ax, b_ax, shear):
             ab ** 1.5 * shear * c23,  # seed Eq. 33
             ab * ab * shear * c33,  # seed Eq. 34
             ab * shear * c11)  # seed Eq. 35
+
+
+# --- The creep coefficients' shape factors as one polynomial in sin^2(psi) (issue 13) ---
+#
+# Under DCC the creep coefficients of a wheel are f_ij = F_ij(psi) s^k with s =
+# hertz_scale(N) (s^3 proportional to N): F11 = G m n C22, F12 = G (m n)^1.5 C23,
+# F22 = G (m n)^2 C33, F33 = G m n C11 (seed Eqs. 32-35 with a = m s, b = n s). F_ij, m and n
+# depend on psi only, through cos(2 psi) = 1 - 2 u, u = sin^2(psi) (seed Eqs. 43-47), and
+# cost ten transcendental calls by the formulas. ``shape_table`` fits each by a polynomial
+# in u on [0, u_max] once per parameter set and checks it against the formulas;
+# the kernels evaluate it (54 multiply-adds) and fall back to the formulas beyond
+# u_max or where the check failed (docs/MODEL.md 3.5).
+SHAPE_FUNCTIONS = ("F11", "F12", "F22", "F33", "m", "n")
+SHAPE_DEGREE = 8
+SHAPE_SIZE = len(SHAPE_FUNCTIONS) * (SHAPE_DEGREE + 1)
+SHAPE_YAW_MAX = 0.1  # rad: |psi| covered by the fit (hunting stays below ~0.02)
+SHAPE_TOLERANCE = 1e-14  # relative, on every function, checked on SHAPE_CHECK_POINTS
+SHAPE_CHECK_POINTS = 2001
+
+
+@njit(cache=True)
+def shape_factors(cos2yaw, k3, d1, d2, shear, exact):
+    """F11, F12, F22, F33, m, n at cos(2 psi) = ``cos2yaw`` by the formulas (seed Eqs.
+    32-35, 43-47).
+    """
+    m, n = hertz_shape_cos2(cos2yaw, k3, d1, d2, exact)
+    c11, c22, c23, c33 = kalker_coefficients(n / m)
+    mn = m * n
+    return (shear * mn * c22, shear * mn * math.sqrt(mn) * c23, shear * mn * mn * c33,
+            shear * mn * c11, m, n)
+
+
+@njit(cache=True)
+def _shape_factors_at(us, k3, d1, d2, shear, exact):
+    values = np.empty((us.size, len(SHAPE_FUNCTIONS)))
+    for i in range(us.size):
+        values[i] = shape_factors(1.0 - 2.0 * us[i], k3, d1, d2, shear, exact)
+    return values
+
+
+@njit(cache=True, inline="always")
+def shape_series(table, base, t):
+    """The six polynomials of ``table[base:base + SHAPE_SIZE]`` at t in [-1, 1] (Horner,
+    the six side by side; coefficient of t^k of function j at ``base + k * 6 + j``).
+    """
+    i = base + 6 * SHAPE_DEGREE
+    v0, v1, v2, v3, v4, v5 = (table[i], table[i + 1], table[i + 2], table[i + 3],
+                              table[i + 4], table[i + 5])
+    for k in range(SHAPE_DEGREE - 1, -1, -1):
+        i = base + 6 * k
+        v0 = v0 * t + table[i]
+        v1 = v1 * t + table[i + 1]
+        v2 = v2 * t + table[i + 2]
+        v3 = v3 * t + table[i + 3]
+        v4 = v4 * t + table[i + 4]
+        v5 = v5 * t + table[i + 5]
+    return v0, v1, v2, v3, v4, v5
+
+
+@njit(cache=True)
+def _series_at(coef, ts):
+    values = np.empty((ts.size, len(SHAPE_FUNCTIONS)))
+    for i in range(ts.size):
+        values[i] = shape_series(coef, 0, ts[i])
+    return values
+
+
+@functools.lru_cache(maxsize=64)
+def shape_table(k3: float, d1: float, d2: float, shear: float,
+                exact: bool) -> tuple[float, np.ndarray, float]:
+    """(u_max, coefficients, worst relative error) of the checked fit of the shape factors
+    on u in [0, u_max]: Chebyshev interpolation in t = 2 u / u_max - 1, turned into powers
+    of t laid out for :func:`shape_series`, which the check evaluates.
+
+    u_max starts at sin^2(SHAPE_YAW_MAX) and is halved until every function is within
+    SHAPE_TOLERANCE of the formulas on SHAPE_CHECK_POINTS points (a near-circular contact
+    patch makes them less smooth in u); u_max = 0 (the formulas everywhere) if six halvings
+    do not do it.
+    """
+    u_max = math.sin(SHAPE_YAW_MAX) ** 2
+    nodes = np.cos(np.pi * (np.arange(SHAPE_DEGREE + 1) + 0.5) / (SHAPE_DEGREE + 1))
+    worst = math.inf
+    for _ in range(7):
+        fitted = _shape_factors_at(0.5 * u_max * (1.0 + nodes), k3, d1, d2, shear, exact)
+        cheb = np.polynomial.chebyshev.chebfit(nodes, fitted, SHAPE_DEGREE)  # (deg+1, 6)
+        coef = np.column_stack([np.polynomial.chebyshev.cheb2poly(cheb[:, j])
+                                for j in range(len(SHAPE_FUNCTIONS))]).ravel()
+        t = np.linspace(-1.0, 1.0, SHAPE_CHECK_POINTS)
+        exact_values = _shape_factors_at(0.5 * u_max * (1.0 + t), k3, d1, d2, shear, exact)
+        approx = _series_at(coef, t)
+        if np.all(np.isfinite(approx)) and np.all(exact_values != 0.0):
+            worst = float(np.max(np.abs(approx - exact_values) / np.abs(exact_values)))
+            if worst <= SHAPE_TOLERANCE:
+                coef.setflags(write=False)  # shared by the cache
+                return u_max, coef, worst
+        u_max *= 0.5
+    return 0.0, np.zeros(SHAPE_SIZE), worst

@@ -21,42 +21,39 @@ import math
 
 from numba import njit
 
-from .contact import (
-    creep_coefficients_from_shape,
-    hertz_scale,
-    hertz_shape_cos2,
-    kalker_coefficients,
-)
+from .contact import hertz_scale, shape_factors, shape_series
 from .forces import LINEAR, creep_saturation, damper_force, flange_force
 from .layout import N_PARAM, Out, P, State
 
 
 @njit(cache=True, inline="always")
-def _shape(p, cos2yaw, dcc):
-    """Hertz m, n and Kalker C11, C22, C23, C33 at the yaw angle psi of cos(2 psi) =
-    ``cos2yaw`` (DCC; independent of N).
+def _shape(p, sin2yaw, cos2yaw, dcc):
+    """Shape factors F11, F12, F22, F33 and Hertz m, n at the yaw angle psi of sin^2(psi)
+    = ``sin2yaw``, cos(2 psi) = ``cos2yaw`` (DCC; independent of N): the checked series of
+    contact.shape_table within its range, the formulas beyond (MODEL.md 3.5).
     """
     if not dcc:
         return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
-    m, n = hertz_shape_cos2(cos2yaw, p[P.HERTZ_K3], p[P.HERTZ_D1], p[P.HERTZ_D2],
-                            p[P.HERTZ_EXACT] > 0.5)
-    c11, c22, c23, c33 = kalker_coefficients(n / m)
-    return m, n, c11, c22, c23, c33
+    if sin2yaw < p[P.SHAPE_UMAX]:
+        return shape_series(p, P.SHAPE_0, sin2yaw * p[P.SHAPE_TSCALE] - 1.0)
+    return shape_factors(cos2yaw, p[P.HERTZ_K3], p[P.HERTZ_D1], p[P.HERTZ_D2], p[P.SHEAR],
+                         p[P.HERTZ_EXACT] > 0.5)
 
 
 @njit(cache=True, inline="always")
 def _coefficients(p, dcc, normal_load, shape):
     """Creep coefficients f11, f12, f22, f33 of one wheel and its Hertz semi-axes a, b:
-    Table 2 (SCC) or seed Eqs. 32-47 (DCC, ``shape`` from ``_shape``).
+    Table 2 (SCC) or seed Eqs. 32-47 (DCC, ``shape`` from ``_shape``): f = F s^k with the
+    Hertz scale s of seed Eqs. 38-39 (k = 2, 3, 4, 2), a = m s, b = n s.
     """
     if not dcc:
         return p[P.F11], p[P.F12], p[P.F22], p[P.F33], 0.0, 0.0
-    m, n, c11, c22, c23, c33 = shape
-    scale = hertz_scale(normal_load, p[P.HERTZ_K12], p[P.HERTZ_K3]) if normal_load > 0.0 \
-        else 0.0
-    f11, f12, f22, f33 = creep_coefficients_from_shape(scale, m, n, c11, c22, c23, c33,
-                                                       p[P.SHEAR])
-    return f11, f12, f22, f33, m * scale, n * scale
+    if normal_load <= 0.0:  # a lifted wheel has no contact patch
+        return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
+    g11, g12, g22, g33, m, n = shape
+    scale = hertz_scale(normal_load, p[P.HERTZ_K12], p[P.HERTZ_K3])
+    s2 = scale * scale
+    return g11 * s2, g12 * s2 * scale, g22 * s2 * s2, g33 * s2, m * scale, n * scale
 
 
 @njit(cache=True, inline="always")
@@ -130,8 +127,9 @@ def _deriv2(s, p, ds, out, dcc, want_out):
     if dcc or law != LINEAR or want_out:
         normal = 0.5 * weight / p[P.COS_DELTA0]
     # equal loads and one yaw angle: the right wheel's coefficients are the left one's
+    sin2 = math.sin(yaw_r) ** 2 if dcc else 0.0
     f11, f12, f22, f33, a_ax, b_ax = _coefficients(p, dcc, normal,
-                                                  _shape(p, math.cos(2.0 * yaw_r), dcc))
+                                                  _shape(p, sin2, 1.0 - 2.0 * sin2, dcc))
     spin = p[P.SW_SPIN]
     # lateral creepage, seed Eq. 27 linearised; roll rate from seed Eq. 22 when switched on
     roll_gain = 1.0 + p[P.SW_ROLL] * (r0 + a * lam) * kphi
@@ -332,7 +330,7 @@ def _deriv3(s, p, ds, out, dcc, want_out):
     base4 = -iy * vyaw * vroll * cph - (ix - iz) * vroll * vyaw * cph
     base5 = iz * vyaw * vroll * sph - iy * vroll * (spin_rate + vyaw * sph) \
         + ix * vyaw * vroll * sph  # the gyroscopic terms the seed calls w(...)
-    shape = _shape(p, cy * cy - sy * sy, dcc)  # cos(2 psi)
+    shape = _shape(p, sy * sy, cy * cy - sy * sy, dcc)
     # first pass: both wheels at the static split (equal loads, equal coefficients)
     c_l11, c_l12, c_l22, c_l33, a_l, b_l = _coefficients(p, dcc, n_l, shape)
     c_r11, c_r12, c_r22, c_r33, a_r, b_r = c_l11, c_l12, c_l22, c_l33, a_l, b_l

@@ -7,6 +7,7 @@ use ``Stepper``'s setters and named snapshots.
 
 from enum import IntEnum
 
+from .contact import SHAPE_SIZE
 from .schema import packed_slots
 
 
@@ -42,7 +43,10 @@ DERIVED_SLOTS = (
     ("CZ", "lam a/(a - lam r0)^2 of seed Eq. 21 [1/m]"),
     ("TRACK_N", "samples of the track table appended after the slots (0: perfect track)"),
     ("TRACK_GRID", "distance between the track table's samples [m]"),
-)
+    ("SHAPE_UMAX", "sin^2(psi) up to which the shape table holds (0: the formulas)"),
+    ("SHAPE_TSCALE", "2 / SHAPE_UMAX: sin^2(psi) to the table's variable t + 1"),
+) + tuple((f"SHAPE_{i}", "coefficient of the shape table (contact.shape_table)")
+          for i in range(SHAPE_SIZE))
 
 # The packed parameter vector read by the kernels (built by ``system.pack``): the schema's
 # slots in schema order (SPEED, W_EXT, M, ..., a choice as its index: MODEL3 = 1 for 3dof,

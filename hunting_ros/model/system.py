@@ -11,7 +11,7 @@ import math
 
 import numpy as np
 
-from .contact import KALKER_FIT_NU, KALKER_FIT_RANGE, hertz_semi_axes
+from .contact import KALKER_FIT_NU, KALKER_FIT_RANGE, SHAPE_SIZE, hertz_semi_axes, shape_table
 from .layout import N_PARAM, P
 from .params import Config, ParameterError, to_flat
 from .schema import packed_slots
@@ -93,6 +93,14 @@ def pack(config: Config) -> np.ndarray:
     }
     for name, value in derived.items():
         p[P[name]] = value
+    # DCC: the creep coefficients' shape factors as a checked series (contact.shape_table)
+    u_max, coef = 0.0, np.zeros(SHAPE_SIZE)
+    if config.options.contact == "dcc":
+        u_max, coef, _ = shape_table(k3, d1, d2, config.material.G,
+                                     config.options.hertz_method == "exact")
+    p[P.SHAPE_UMAX] = u_max
+    p[P.SHAPE_TSCALE] = 2.0 / u_max if u_max > 0.0 else 0.0
+    p[P.SHAPE_0:P.SHAPE_0 + SHAPE_SIZE] = coef
     if table is not None:
         p[N_PARAM:] = table.packed()
     unset = [P(i).name for i in np.flatnonzero(np.isnan(p[:N_PARAM]))]
