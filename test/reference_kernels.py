@@ -11,13 +11,26 @@ import numpy as np
 from numba import njit
 
 from hunting_ros.model.contact import (
-    creep_coefficients_from_shape,
     hertz_scale,
     hertz_shape,
     kalker_coefficients,
 )
 from hunting_ros.model.forces import LINEAR, creep_saturation, damper_force, flange_force
 from hunting_ros.model.layout import N_PARAM, Out, P, State
+
+
+# contact.creep_coefficients_from_shape of 0.1.0 (the package no longer needs it)
+@njit(cache=True)
+def creep_coefficients_from_shape(scale, m, n, c11, c22, c23, c33, shear):
+    """Seed Eqs. 32-35 with a = m scale, b = n scale and Kalker C_ij already evaluated
+    (the shape depends on psi only, the scale on N only: the 3dof iterates on the scale).
+    """
+    if scale <= 0.0:
+        return 0.0, 0.0, 0.0, 0.0
+    ab = m * n * scale * scale
+    g_ab = shear * ab
+    root = math.sqrt(ab)
+    return g_ab * c22, g_ab * root * c23, g_ab * ab * c33, g_ab * c11
 
 
 @njit(cache=True)

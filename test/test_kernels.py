@@ -66,7 +66,7 @@ def test_derivatives_and_outputs_equal_the_reference(case, speed):
                                    np.zeros(N_OUT), np.zeros(N_STATE))
         deriv(s, p, ds, out)
         ref.deriv(s, p, ds0, out0)
-        RATES[(model, contact)](s, p, ds1)
+        ds1[:] = RATES[(model, contact)](s, p)[0]
         got_ds.append(ds)
         got_out.append(out)
         ref_ds.append(ds0)

@@ -147,19 +147,6 @@ def kalker_coefficients(b_over_a):
 
 
 @njit(cache=True)
-def creep_coefficients_from_shape(scale, m, n, c11, c22, c23, c33, shear):
-    """Seed Eqs. 32-35 with a = m scale, b = n scale and Kalker C_ij already evaluated
-    (the shape depends on psi only, the scale on N only: the 3dof iterates on the scale).
-    """
-    if scale <= 0.0:
-        return 0.0, 0.0, 0.0, 0.0
-    ab = m * n * scale * scale
-    g_ab = shear * ab
-    root = math.sqrt(ab)
-    return g_ab * c22, g_ab * root * c23, g_ab * ab * c33, g_ab * c11
-
-
-@njit(cache=True)
 def creep_coefficients(a_ax, b_ax, shear):
     """Creep coefficients f11, f12, f22, f33 of one wheel, seed Eqs. 32-35.
 

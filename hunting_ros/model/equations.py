@@ -23,7 +23,18 @@ from numba import njit
 
 from .contact import hertz_scale, shape_factors, shape_series
 from .forces import LINEAR, creep_saturation, damper_force, flange_force
-from .layout import N_PARAM, Out, P, State
+from .layout import N_PARAM, N_STATE, Out, P, State
+
+# the kernels read the state in State order, from an array or a tuple (the integrator's)
+assert [int(v) for v in State] == list(range(9)), "state_values and the derivative tuples"
+
+
+@njit(cache=True, inline="always")
+def state_values(s):
+    """x, y, psi, theta, x_dot, y_dot, psi_dot, theta_dot, distance (State order) of an
+    array or a tuple.
+    """
+    return s[0], s[1], s[2], s[3], s[4], s[5], s[6], s[7], s[8]
 
 
 @njit(cache=True, inline="always")
@@ -100,7 +111,7 @@ def track_at(p, distance):
 
 
 @njit(cache=True, inline="always")
-def _deriv2(s, p, ds, out, dcc, want_out):
+def _deriv2(s, p, out, dcc, want_out):
     """Simplified 2DOF model (y, psi), seed section 3 with the switches of MODEL.md section 5.
 
     Linear trigonometry, constant x_dot = theta_dot = 0, equal static normal loads.
@@ -108,13 +119,10 @@ def _deriv2(s, p, ds, out, dcc, want_out):
     f33 in force (the integrator's stiffness bound).
     """
     speed = p[P.SPEED]
-    y = s[State.Y]
-    yaw = s[State.YAW]
-    vy = s[State.VY]
-    vyaw = s[State.VYAW]
+    _x, y, yaw, _spin, _vx, vy, vyaw, _vspin, dist = state_values(s)
     # the rails' lateral alignment at the wheelset: contact, flange and gravity see the
     # motion relative to the track (MODEL.md 9.2), the suspension the absolute one
-    yt, dyt, ddyt = track_at(p, s[State.DIST])
+    yt, dyt, ddyt = track_at(p, dist)
     y_r = y - yt
     vy_r = vy - speed * dyt
     yaw_r = yaw - dyt
@@ -155,14 +163,8 @@ def _deriv2(s, p, ds, out, dcc, want_out):
     myaw = (-2.0 * a * fx + 2.0 * mz + gyro
             - 2.0 * p[P.KPSI] * b * b * yaw  # seed Eq. 18
             - 2.0 * b * damper)
-    ds[State.X] = 0.0
-    ds[State.Y] = vy
-    ds[State.YAW] = vyaw
-    ds[State.SPIN] = 0.0
-    ds[State.VX] = 0.0
-    ds[State.VY] = ay
-    ds[State.VYAW] = myaw / p[P.IZ]  # seed Eq. 16 with phi = 0
-    ds[State.DIST] = speed
+    # the derivative in State order: x, y, psi, theta, their rates, distance
+    ds = (0.0, vy, vyaw, 0.0, 0.0, ay, myaw / p[P.IZ], 0.0, speed)  # seed Eq. 16, phi = 0
     if want_out:
         _write_coefficients(out, 0, f11, f12, f22, f33, a_ax, b_ax)
         _write_coefficients(out, 1, f11, f12, f22, f33, a_ax, b_ax)
@@ -198,7 +200,7 @@ def _deriv2(s, p, ds, out, dcc, want_out):
         out[Out.YAW_REL] = yaw_r
         out[Out.VY_REL] = vy_r
         out[Out.VYAW_REL] = vyaw_r
-    return f11, f22, f33
+    return ds, f11, f22, f33
 
 
 @njit(cache=True)
@@ -207,20 +209,14 @@ def _cross(ax, ay, az, bx, by, bz):
 
 
 @njit(cache=True, inline="always")
-def _deriv3(s, p, ds, out, dcc, want_out):
+def _deriv3(s, p, out, dcc, want_out):
     """Full 3DOF model, seed section 2 with every trigonometric term (MODEL.md section 4).
 
     Outputs into ``out`` only if ``want_out``; returns the largest f11, f22, f33 of the two
     wheels (the integrator's stiffness bound).
     """
     speed = p[P.SPEED]
-    x = s[State.X]
-    y = s[State.Y]
-    yaw = s[State.YAW]
-    vx = s[State.VX]
-    vy = s[State.VY]
-    vyaw = s[State.VYAW]
-    vspin = s[State.VSPIN]
+    x, y, yaw, _spin, vx, vy, vyaw, vspin, dist = state_values(s)
     m, r0, lam, a, b = p[P.M], p[P.R0], p[P.LAM], p[P.A], p[P.B]
     ix, iy, iz = p[P.IX], p[P.IY], p[P.IZ]
     kphi, cz = p[P.KPHI], p[P.CZ]
@@ -229,7 +225,7 @@ def _deriv3(s, p, ds, out, dcc, want_out):
     # the rails' lateral alignment at the wheelset (MODEL.md 9.2): contact geometry,
     # creepages and flange see the motion relative to the track (_r), the suspension and
     # the inertia the absolute one; the track frame's turn by dyt (mrad) is neglected
-    yt, dyt, ddyt = track_at(p, s[State.DIST])
+    yt, dyt, ddyt = track_at(p, dist)
     y_r = y - yt
     vy_r = vy - speed * dyt
     yaw_r = yaw - dyt
@@ -381,17 +377,9 @@ def _deriv3(s, p, ds, out, dcc, want_out):
         n_l = (h10 * r1_ + h11 * q1 + h12 * r3_) * inv_det
         n_r = (h20 * r1_ + h21 * q1 + h22 * r3_) * inv_det
         x_dd = (r0_ + nlx * n_l + nrx * n_r) / m
-    ds[State.X] = vx
-    ds[State.Y] = vy
-    ds[State.YAW] = vyaw
-    ds[State.SPIN] = vspin
-    ds[State.VX] = x_dd
-    ds[State.VY] = y_dd
-    ds[State.VYAW] = psi_dd
-    ds[State.VSPIN] = theta_dd
-    ds[State.DIST] = speed
+    ds = (vx, vy, vyaw, vspin, x_dd, y_dd, psi_dd, theta_dd, speed)  # in State order
     if not want_out:
-        return max(c_l11, c_r11), max(c_l22, c_r22), max(c_l33, c_r33)
+        return ds, max(c_l11, c_r11), max(c_l22, c_r22), max(c_l33, c_r33)
     _write_coefficients(out, 0, c_l11, c_l12, c_l22, c_l33, a_l, b_l)
     _write_coefficients(out, 1, c_r11, c_r12, c_r22, c_r33, a_r, b_r)
     out[Out.N_L] = n_l
@@ -421,46 +409,50 @@ def _deriv3(s, p, ds, out, dcc, want_out):
     out[Out.YAW_REL] = yaw_r
     out[Out.VY_REL] = vy_r
     out[Out.VYAW_REL] = vyaw_r
-    return max(c_l11, c_r11), max(c_l22, c_r22), max(c_l33, c_r33)
+    return ds, max(c_l11, c_r11), max(c_l22, c_r22), max(c_l33, c_r33)
 
 
 @njit(cache=True)
 def deriv(s, p, ds, out):
-    """State derivative and every output of the model and contact law selected by ``p``
-    (``p[P.MODEL3]``, ``p[P.DCC]``): what a caller publishes or records.
+    """State derivative into ``ds`` and every output of the model and contact law selected
+    by ``p`` (``p[P.MODEL3]``, ``p[P.DCC]``): what a caller publishes or records.
     """
     if p[P.MODEL3] > 0.5:
         if p[P.DCC] > 0.5:
-            _deriv3(s, p, ds, out, True, True)
+            d = _deriv3(s, p, out, True, True)[0]
         else:
-            _deriv3(s, p, ds, out, False, True)
+            d = _deriv3(s, p, out, False, True)[0]
     elif p[P.DCC] > 0.5:
-        _deriv2(s, p, ds, out, True, True)
+        d = _deriv2(s, p, out, True, True)[0]
     else:
-        _deriv2(s, p, ds, out, False, True)
+        d = _deriv2(s, p, out, False, True)[0]
+    for i in range(N_STATE):
+        ds[i] = d[i]
 
 
-# the integrator's stages: the derivative only, model and contact fixed at compile time;
-# each returns the creep coefficients f11, f22, f33 in force (largest of the two wheels)
+# The integrator's stages: (derivative, f11, f22, f33) with the model and contact fixed at
+# compile time, the creep coefficients in force being the largest of the two wheels'. The
+# state ``s`` may be an array or a tuple; the derivative is a tuple in State order, so an
+# integrator can hold its stages in registers (``p`` is passed as ``out``: never written).
 @njit(cache=True, inline="always")
-def rates_2scc(s, p, ds):
-    """2DOF, static creep coefficients: ds only."""
-    return _deriv2(s, p, ds, ds, False, False)
-
-
-@njit(cache=True, inline="always")
-def rates_2dcc(s, p, ds):
-    """2DOF, dynamic creep coefficients: ds only."""
-    return _deriv2(s, p, ds, ds, True, False)
+def rates_2scc(s, p):
+    """2DOF, static creep coefficients."""
+    return _deriv2(s, p, p, False, False)
 
 
 @njit(cache=True, inline="always")
-def rates_3scc(s, p, ds):
-    """3DOF, static creep coefficients: ds only."""
-    return _deriv3(s, p, ds, ds, False, False)
+def rates_2dcc(s, p):
+    """2DOF, dynamic creep coefficients."""
+    return _deriv2(s, p, p, True, False)
 
 
 @njit(cache=True, inline="always")
-def rates_3dcc(s, p, ds):
-    """3DOF, dynamic creep coefficients: ds only."""
-    return _deriv3(s, p, ds, ds, True, False)
+def rates_3scc(s, p):
+    """3DOF, static creep coefficients."""
+    return _deriv3(s, p, p, False, False)
+
+
+@njit(cache=True, inline="always")
+def rates_3dcc(s, p):
+    """3DOF, dynamic creep coefficients."""
+    return _deriv3(s, p, p, True, False)

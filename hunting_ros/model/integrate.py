@@ -17,7 +17,15 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit, prange
 
-from .equations import deriv, rates_2dcc, rates_2scc, rates_3dcc, rates_3scc, track_at
+from .equations import (
+    deriv,
+    rates_2dcc,
+    rates_2scc,
+    rates_3dcc,
+    rates_3scc,
+    state_values,
+    track_at,
+)
 from .layout import N_OUT, N_STATE, Out, P, State
 from .outputs import Snapshot, snapshot
 from .params import Config, ParameterError, check
@@ -41,67 +49,91 @@ def stiffness_bound(p, f11, f22, f33):
     return rho / p[P.SPEED] + math.sqrt(p[P.KR] / m)
 
 
+# The integrator holds the state and its stages as tuples of the N_STATE values (in
+# registers, as a C integrator holds them in local arrays): stores into caller arrays
+# between the stages would make every parameter load wait on them.
+assert N_STATE == 9, "the tuple helpers below"
+
+
 @njit(cache=True, inline="always")
-def _rk4(rates, dcc, s, p, dt, n_steps, work):
+def _store(s, y):
+    for i in range(N_STATE):
+        s[i] = y[i]
+
+
+@njit(cache=True, inline="always")
+def _axpy(y, c, k):
+    """Y + c k, element by element."""
+    return (y[0] + c * k[0], y[1] + c * k[1], y[2] + c * k[2], y[3] + c * k[3],
+            y[4] + c * k[4], y[5] + c * k[5], y[6] + c * k[6], y[7] + c * k[7],
+            y[8] + c * k[8])
+
+
+@njit(cache=True, inline="always")
+def _finite(y):
+    for i in range(N_STATE):
+        if not math.isfinite(y[i]):
+            return False
+    return True
+
+
+@njit(cache=True, inline="always")
+def _rk4(rates, dcc, s, p, dt, n_steps):
     """Classical RK4 on the derivative-only kernel ``rates`` (inlined where this is, in
     rk4_2scc, ...: one compiled loop per kernel, the kernel inlined at its one call site,
     the four stages being a loop); ``dcc``: the coefficients vary, so the stiffness bound
-    is taken at each step.
+    is taken at each step. The stages are summed as k1 + 2 k2 + 2 k3 + k4, left to right.
     """
-    tmp = work[4]
-    n = N_STATE  # a compile-time trip count
     substeps = 0
     # static coefficients: the bound is the table's, once per call (the speed is fixed)
     nsub = 1 if dcc else max(1, int(math.ceil(dt * stiffness_bound(
         p, p[P.F11], p[P.F22], p[P.F33]) / STABILITY_LIMIT)))
     h = dt / nsub
+    y = state_values(s)
+    zero = _axpy(y, -1.0, y)  # a tuple of the state's type (the sum's start)
     for step in range(n_steps):
         j = 0
         while j < nsub:
+            total = zero
+            stage_state = y
             for stage in range(4):
-                k = work[stage]
-                f11, f22, f33 = rates(s if stage == 0 else tmp, p, k)
+                k, f11, f22, f33 = rates(stage_state, p)
                 if stage == 0 and j == 0 and dcc:  # the bound at the step's start
                     rho = stiffness_bound(p, f11, f22, f33)
                     nsub = max(1, int(math.ceil(dt * rho / STABILITY_LIMIT)))
                     h = dt / nsub
+                total = _axpy(total, 1.0 if stage == 0 or stage == 3 else 2.0, k)
                 if stage < 3:
-                    c = h if stage == 2 else 0.5 * h
-                    for i in range(n):
-                        tmp[i] = s[i] + c * k[i]
-            k1, k2, k3, k4 = work[0], work[1], work[2], work[3]
-            finite = True
-            for i in range(n):
-                tmp[i] = s[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
-                if not math.isfinite(tmp[i]):
-                    finite = False
-            if not finite:
+                    stage_state = _axpy(y, h if stage == 2 else 0.5 * h, k)
+            new = _axpy(y, h / 6.0, total)
+            if not _finite(new):
+                _store(s, y)
                 return step, substeps
-            for i in range(n):
-                s[i] = tmp[i]
+            y = new
             substeps += 1
             j += 1
+    _store(s, y)
     return n_steps, substeps
 
 
 @njit(cache=True)
-def rk4_2scc(s, p, dt, n_steps, work):
-    return _rk4(rates_2scc, False, s, p, dt, n_steps, work)
+def rk4_2scc(s, p, dt, n_steps):
+    return _rk4(rates_2scc, False, s, p, dt, n_steps)
 
 
 @njit(cache=True)
-def rk4_2dcc(s, p, dt, n_steps, work):
-    return _rk4(rates_2dcc, True, s, p, dt, n_steps, work)
+def rk4_2dcc(s, p, dt, n_steps):
+    return _rk4(rates_2dcc, True, s, p, dt, n_steps)
 
 
 @njit(cache=True)
-def rk4_3scc(s, p, dt, n_steps, work):
-    return _rk4(rates_3scc, False, s, p, dt, n_steps, work)
+def rk4_3scc(s, p, dt, n_steps):
+    return _rk4(rates_3scc, False, s, p, dt, n_steps)
 
 
 @njit(cache=True)
-def rk4_3dcc(s, p, dt, n_steps, work):
-    return _rk4(rates_3dcc, True, s, p, dt, n_steps, work)
+def rk4_3dcc(s, p, dt, n_steps):
+    return _rk4(rates_3dcc, True, s, p, dt, n_steps)
 
 
 @njit(cache=True)
@@ -111,18 +143,18 @@ def rk4_steps(s, p, dt, n_steps, work, out):
     the step's start), on the specialised derivative-only kernel of ``p``'s model and
     contact law (chosen once per call). ``out`` is not written (see :func:`rk4_advance`).
 
-    :param work: (5, N_STATE) scratch array
+    :param work: (5, N_STATE) array, not used here (rk4_advance writes work[0])
     :returns: (steps done, substeps done); fewer steps than asked if the state went
         non-finite (the state is then left at the last finite value)
     """
     kind = (2 if p[P.MODEL3] > 0.5 else 0) + (1 if p[P.DCC] > 0.5 else 0)
     if kind == 0:
-        return rk4_2scc(s, p, dt, n_steps, work)
+        return rk4_2scc(s, p, dt, n_steps)
     if kind == 1:
-        return rk4_2dcc(s, p, dt, n_steps, work)
+        return rk4_2dcc(s, p, dt, n_steps)
     if kind == 2:
-        return rk4_3scc(s, p, dt, n_steps, work)
-    return rk4_3dcc(s, p, dt, n_steps, work)
+        return rk4_3scc(s, p, dt, n_steps)
+    return rk4_3dcc(s, p, dt, n_steps)
 
 
 @njit(cache=True)
