@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 import reference_kernels as ref
 
-from hunting_ros.model import load_config
+from hunting_ros.model import Stepper, load_config
 from hunting_ros.model.equations import deriv, rates_2dcc, rates_2scc, rates_3dcc, rates_3scc
 from hunting_ros.model.integrate import rk4_steps
 from hunting_ros.model.layout import N_OUT, N_STATE, P, State
@@ -105,3 +105,24 @@ def test_rk4_runs_equal_the_reference(case):
         scale[State.VX] += speed
         scale[State.VSPIN] += speed / p[P.R0]
         close(runs[1][:, :-1], ref_run, f"RK4 at {speed:g} m/s", scale)
+
+
+@pytest.mark.parametrize("model,contact", list(RATES))
+def test_stepper_case_functions_equal_the_dispatching_ones(model, contact):
+    """Stepper's own-case advance (compiled alone, for a node's first start) is rk4_steps
+    then deriv, bit for bit: state, derivative and every output.
+    """
+    config = load_config(model=model, contact=contact, speed=45.0,
+                         track_irregularity="erri_low", initial_lateral_displacement=0.004)
+    stepper = Stepper(config)
+    stepper.advance(300)
+    p = pack(config)
+    s = np.zeros(N_STATE)
+    s[State.Y] = 0.004
+    work, out = np.zeros((5, N_STATE)), np.zeros(N_OUT)
+    done, sub = rk4_steps(s, p, config.operating.time_step, 300, work, out)
+    deriv(s, p, work[0], out)
+    assert (done, sub) == (300, stepper.substeps)
+    assert np.array_equal(stepper.state, s)
+    assert np.array_equal(stepper.work[0], work[0])
+    assert np.array_equal(stepper.out, out)

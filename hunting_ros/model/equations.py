@@ -412,6 +412,37 @@ def _deriv3(s, p, out, dcc, want_out):
     return ds, max(c_l11, c_r11), max(c_l22, c_r22), max(c_l33, c_r33)
 
 
+# State derivative into ``ds`` and every output into ``out``, one compiled function per
+# model and contact law (a caller that knows its case compiles only that one: the node's
+# first start), and ``deriv``, which picks by ``p``.
+@njit(cache=True)
+def deriv_2scc(s, p, ds, out):
+    d = _deriv2(s, p, out, False, True)[0]
+    for i in range(N_STATE):
+        ds[i] = d[i]
+
+
+@njit(cache=True)
+def deriv_2dcc(s, p, ds, out):
+    d = _deriv2(s, p, out, True, True)[0]
+    for i in range(N_STATE):
+        ds[i] = d[i]
+
+
+@njit(cache=True)
+def deriv_3scc(s, p, ds, out):
+    d = _deriv3(s, p, out, False, True)[0]
+    for i in range(N_STATE):
+        ds[i] = d[i]
+
+
+@njit(cache=True)
+def deriv_3dcc(s, p, ds, out):
+    d = _deriv3(s, p, out, True, True)[0]
+    for i in range(N_STATE):
+        ds[i] = d[i]
+
+
 @njit(cache=True)
 def deriv(s, p, ds, out):
     """State derivative into ``ds`` and every output of the model and contact law selected
@@ -419,15 +450,13 @@ def deriv(s, p, ds, out):
     """
     if p[P.MODEL3] > 0.5:
         if p[P.DCC] > 0.5:
-            d = _deriv3(s, p, out, True, True)[0]
+            deriv_3dcc(s, p, ds, out)
         else:
-            d = _deriv3(s, p, out, False, True)[0]
+            deriv_3scc(s, p, ds, out)
     elif p[P.DCC] > 0.5:
-        d = _deriv2(s, p, out, True, True)[0]
+        deriv_2dcc(s, p, ds, out)
     else:
-        d = _deriv2(s, p, out, False, True)[0]
-    for i in range(N_STATE):
-        ds[i] = d[i]
+        deriv_2scc(s, p, ds, out)
 
 
 # The integrator's stages: (derivative, f11, f22, f33) with the model and contact fixed at

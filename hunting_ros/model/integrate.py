@@ -18,7 +18,10 @@ import numpy as np
 from numba import njit, prange
 
 from .equations import (
-    deriv,
+    deriv_2dcc,
+    deriv_2scc,
+    deriv_3dcc,
+    deriv_3scc,
     rates_2dcc,
     rates_2scc,
     rates_3dcc,
@@ -141,9 +144,9 @@ def rk4_steps(s, p, dt, n_steps, work, out):
     """Advance ``s`` in place by ``n_steps`` outer steps of ``dt``, each split into the
     fewest RK4 substeps that keep h rho <= STABILITY_LIMIT (rho from the coefficients at
     the step's start), on the specialised derivative-only kernel of ``p``'s model and
-    contact law (chosen once per call). ``out`` is not written (see :func:`rk4_advance`).
+    contact law (chosen once per call). ``out`` is not written (see ``advance_2scc``...).
 
-    :param work: (5, N_STATE) array, not used here (rk4_advance writes work[0])
+    :param work: (5, N_STATE) array, not used here (the advance functions write work[0])
     :returns: (steps done, substeps done); fewer steps than asked if the state went
         non-finite (the state is then left at the last finite value)
     """
@@ -157,14 +160,43 @@ def rk4_steps(s, p, dt, n_steps, work, out):
     return rk4_3dcc(s, p, dt, n_steps)
 
 
+# The stepper's advance, one per model and contact law: the steps (rk4_X), then one
+# evaluation at the final state so that ``out`` (forces, loads, coefficients) and
+# ``work[0]`` (the derivative) describe it, for publishing. Stepper picks one at
+# construction, so a node compiles only its own case on its first start (rk4_steps and
+# deriv, which pick by p, compile all four).
 @njit(cache=True)
-def rk4_advance(s, p, dt, n_steps, work, out):
-    """:func:`rk4_steps`, then one evaluation at the final state so that ``out`` (forces,
-    loads, coefficients) and ``work[0]`` (the derivative) describe it, for publishing.
-    """
-    done, substeps = rk4_steps(s, p, dt, n_steps, work, out)
-    deriv(s, p, work[0], out)
+def advance_2scc(s, p, dt, n_steps, work, out):
+    done, substeps = rk4_2scc(s, p, dt, n_steps)
+    deriv_2scc(s, p, work[0], out)
     return done, substeps
+
+
+@njit(cache=True)
+def advance_2dcc(s, p, dt, n_steps, work, out):
+    done, substeps = rk4_2dcc(s, p, dt, n_steps)
+    deriv_2dcc(s, p, work[0], out)
+    return done, substeps
+
+
+@njit(cache=True)
+def advance_3scc(s, p, dt, n_steps, work, out):
+    done, substeps = rk4_3scc(s, p, dt, n_steps)
+    deriv_3scc(s, p, work[0], out)
+    return done, substeps
+
+
+@njit(cache=True)
+def advance_3dcc(s, p, dt, n_steps, work, out):
+    done, substeps = rk4_3dcc(s, p, dt, n_steps)
+    deriv_3dcc(s, p, work[0], out)
+    return done, substeps
+
+
+ADVANCE = {("2dof", "scc"): (advance_2scc, deriv_2scc),
+           ("2dof", "dcc"): (advance_2dcc, deriv_2dcc),
+           ("3dof", "scc"): (advance_3scc, deriv_3scc),
+           ("3dof", "dcc"): (advance_3dcc, deriv_3dcc)}
 
 
 RECORD_COLUMNS = (State.Y, State.YAW, State.VY, State.VYAW)  # on the track; + the speed
@@ -239,6 +271,7 @@ class Stepper:
         self.dt = config.operating.time_step
         self.work = np.zeros((5, N_STATE))
         self.out = np.zeros(N_OUT)
+        self._advance, self._deriv = ADVANCE[(config.options.model, config.options.contact)]
         self.reset()
 
     def reset(self, state: np.ndarray | None = None) -> None:
@@ -253,7 +286,7 @@ class Stepper:
         self.state = np.array(state, dtype=float)
         self.steps = 0
         self.substeps = 0
-        deriv(self.state, self.p, self.work[0], self.out)  # what snapshot() names
+        self._deriv(self.state, self.p, self.work[0], self.out)  # what snapshot() names
 
     @property
     def speed(self) -> float:
@@ -289,7 +322,7 @@ class Stepper:
 
     def advance(self, n_steps: int) -> bool:
         """Take ``n_steps`` outer steps; False if the state stopped being finite."""
-        done, sub = rk4_advance(self.state, self.p, self.dt, n_steps, self.work, self.out)
+        done, sub = self._advance(self.state, self.p, self.dt, n_steps, self.work, self.out)
         self.steps += done
         self.substeps += sub
         return done == n_steps
