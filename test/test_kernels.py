@@ -126,3 +126,36 @@ def test_stepper_case_functions_equal_the_dispatching_ones(model, contact):
     assert np.array_equal(stepper.state, s)
     assert np.array_equal(stepper.work[0], work[0])
     assert np.array_equal(stepper.out, out)
+
+
+@pytest.mark.parametrize("model", ["2dof", "3dof"])
+def test_static_scale_is_the_kernels_own(model):
+    """The Hertz scale kept for the static split (system.set_axle_load) changes nothing:
+    runs with it, with it forced stale (W_EXT written past set_axle_load: computed
+    afresh) and after an axle-load change through the setter are identical bit for bit.
+    """
+    from hunting_ros.model.system import set_axle_load
+
+    config = load_config(model=model, contact="dcc", track_irregularity="none",
+                         speed=50.0, axle_load=18000.0)
+    runs = []
+    for how in ("kept", "stale", "set"):
+        p = pack(config if how != "set" else config.replace(axle_load=0.0))
+        if how == "stale":
+            p[P.STATIC_SCALE_LOAD] = np.nan
+        if how == "set":
+            set_axle_load(p, 18000.0)
+        s = np.zeros(N_STATE)
+        s[State.Y] = 0.005
+        work, out = np.zeros((5, N_STATE)), np.zeros(N_OUT)
+        rk4_steps(s, p, 0.0005, 2000, work, out)
+        deriv(s, p, work[0], out)
+        runs.append(np.concatenate([s, work[0], out]))
+    assert np.array_equal(runs[0], runs[1]) and np.array_equal(runs[0], runs[2])
+    # and the kept value is the one used: a wrong one changes the run
+    p = pack(config)
+    p[P.STATIC_SCALE] *= 1.01
+    s = np.zeros(N_STATE)
+    s[State.Y] = 0.005
+    rk4_steps(s, p, 0.0005, 2000, np.zeros((5, N_STATE)), np.zeros(N_OUT))
+    assert not np.array_equal(s, runs[0][:N_STATE])

@@ -52,17 +52,21 @@ def _shape(p, sin2yaw, cos2yaw, dcc):
 
 
 @njit(cache=True, inline="always")
-def _coefficients(p, dcc, normal_load, shape):
+def _coefficients(p, dcc, normal_load, shape, static=False):
     """Creep coefficients f11, f12, f22, f33 of one wheel and its Hertz semi-axes a, b:
     Table 2 (SCC) or seed Eqs. 32-47 (DCC, ``shape`` from ``_shape``): f = F s^k with the
-    Hertz scale s of seed Eqs. 38-39 (k = 2, 3, 4, 2), a = m s, b = n s.
+    Hertz scale s of seed Eqs. 38-39 (k = 2, 3, 4, 2), a = m s, b = n s. ``static``: the
+    load is the static split, whose scale system.set_axle_load keeps in STATIC_SCALE.
     """
     if not dcc:
         return p[P.F11], p[P.F12], p[P.F22], p[P.F33], 0.0, 0.0
     if normal_load <= 0.0:  # a lifted wheel has no contact patch
         return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
     g11, g12, g22, g33, m, n = shape
-    scale = hertz_scale(normal_load, p[P.HERTZ_K12], p[P.HERTZ_K3])
+    if static and p[P.STATIC_SCALE_LOAD] == p[P.W_EXT]:
+        scale = p[P.STATIC_SCALE]
+    else:
+        scale = hertz_scale(normal_load, p[P.HERTZ_K12], p[P.HERTZ_K3])
     s2 = scale * scale
     return g11 * s2, g12 * s2 * scale, g22 * s2 * s2, g33 * s2, m * scale, n * scale
 
@@ -137,7 +141,7 @@ def _deriv2(s, p, out, dcc, want_out):
     # equal loads and one yaw angle: the right wheel's coefficients are the left one's
     sin2 = math.sin(yaw_r) ** 2 if dcc else 0.0
     f11, f12, f22, f33, a_ax, b_ax = _coefficients(p, dcc, normal,
-                                                  _shape(p, sin2, 1.0 - 2.0 * sin2, dcc))
+                                                  _shape(p, sin2, 1.0 - 2.0 * sin2, dcc), True)
     spin = p[P.SW_SPIN]
     # lateral creepage, seed Eq. 27 linearised; roll rate from seed Eq. 22 when switched on
     roll_gain = 1.0 + p[P.SW_ROLL] * (r0 + a * lam) * kphi
@@ -328,7 +332,7 @@ def _deriv3(s, p, out, dcc, want_out):
         + ix * vyaw * vroll * sph  # the gyroscopic terms the seed calls w(...)
     shape = _shape(p, sy * sy, cy * cy - sy * sy, dcc)
     # first pass: both wheels at the static split (equal loads, equal coefficients)
-    c_l11, c_l12, c_l22, c_l33, a_l, b_l = _coefficients(p, dcc, n_l, shape)
+    c_l11, c_l12, c_l22, c_l33, a_l, b_l = _coefficients(p, dcc, n_l, shape, True)
     c_r11, c_r12, c_r22, c_r33, a_r, b_r = c_l11, c_l12, c_l22, c_l33, a_l, b_l
     y_dd = psi_dd = x_dd = theta_dd = 0.0
     fx_l = fy_l = mz_l = fx_r = fy_r = mz_r = 0.0

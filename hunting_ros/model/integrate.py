@@ -32,7 +32,7 @@ from .equations import (
 from .layout import N_OUT, N_STATE, Out, P, State
 from .outputs import Snapshot, snapshot
 from .params import Config, ParameterError, check
-from .system import pack
+from .system import pack, set_axle_load
 
 STABILITY_LIMIT = 2.0  # h * rho kept at or below this (RK4 real-axis bound 2.785)
 
@@ -305,7 +305,7 @@ class Stepper:
 
     def set_axle_load(self, value: float) -> float:
         """Set W_ext [N] (validated by the schema); returns the value in force."""
-        self.p[P.W_EXT] = check("axle_load", value)
+        set_axle_load(self.p, check("axle_load", value))
         return self.axle_load
 
     def set(self, name: str, value: float) -> float:

@@ -43,6 +43,9 @@ DERIVED_SLOTS = (
     ("CZ", "lam a/(a - lam r0)^2 of seed Eq. 21 [1/m]"),
     ("TRACK_N", "samples of the track table appended after the slots (0: perfect track)"),
     ("TRACK_GRID", "distance between the track table's samples [m]"),
+    ("STATIC_SCALE", "Hertz scale of seed Eqs. 38-39 at the static wheel load (m g + W) / "
+                     "(2 cos delta0) [m]: the DCC kernels' first pass (system.set_axle_load)"),
+    ("STATIC_SCALE_LOAD", "the W_EXT STATIC_SCALE holds for (any other: computed afresh)"),
     ("SHAPE_UMAX", "sin^2(psi) up to which the shape table holds (0: the formulas)"),
     ("SHAPE_TSCALE", "2 / SHAPE_UMAX: sin^2(psi) to the table's variable t + 1"),
 ) + tuple((f"SHAPE_{i}", "coefficient of the shape table (contact.shape_table)")

@@ -16,7 +16,7 @@ from scipy.optimize import brentq, root
 from .equations import deriv
 from .layout import N_OUT, N_STATE, Out, P, State
 from .params import Config
-from .system import pack
+from .system import pack, set_axle_load
 
 REDUCED_3DOF = (State.X, State.Y, State.YAW, State.VX, State.VY, State.VYAW, State.VSPIN)
 REDUCED_2DOF = (State.Y, State.YAW, State.VY, State.VYAW)
@@ -81,7 +81,7 @@ def jacobian(config: Config, speed: float, axle_load: float | None = None,
     p = pack(perfect_track(config, own_law))
     p[P.SPEED] = speed
     if axle_load is not None:
-        p[P.W_EXT] = axle_load
+        set_axle_load(p, axle_load)
     eq = equilibrium(config, p)
     idx = list(reduced_states(config))
     n = len(idx)

@@ -11,7 +11,14 @@ import math
 
 import numpy as np
 
-from .contact import KALKER_FIT_NU, KALKER_FIT_RANGE, SHAPE_SIZE, hertz_semi_axes, shape_table
+from .contact import (
+    KALKER_FIT_NU,
+    KALKER_FIT_RANGE,
+    SHAPE_SIZE,
+    hertz_scale,
+    hertz_semi_axes,
+    shape_table,
+)
 from .layout import N_PARAM, P
 from .params import Config, ParameterError, to_flat
 from .schema import packed_slots
@@ -61,6 +68,18 @@ def _slot_value(entry, value) -> float:
     return float(value)  # numbers, and bools as 1.0 / 0.0
 
 
+def set_axle_load(p: np.ndarray, axle_load: float) -> None:
+    """Set W_EXT of a packed vector and the Hertz scale at the static wheel load that goes
+    with it (STATIC_SCALE: the first pass of the DCC kernels, which compute it afresh if
+    W_EXT was changed without this). The value is the kernels' own: the same expression
+    and the same compiled hertz_scale.
+    """
+    p[P.W_EXT] = axle_load
+    static_load = 0.5 * (p[P.M] * p[P.G_ACC] + p[P.W_EXT]) / p[P.COS_DELTA0]
+    p[P.STATIC_SCALE] = hertz_scale(static_load, p[P.HERTZ_K12], p[P.HERTZ_K3])
+    p[P.STATIC_SCALE_LOAD] = axle_load
+
+
 def pack(config: Config) -> np.ndarray:
     """Packed float64 parameter vector (``layout.P``) for the kernels.
 
@@ -101,6 +120,7 @@ def pack(config: Config) -> np.ndarray:
     p[P.SHAPE_UMAX] = u_max
     p[P.SHAPE_TSCALE] = 2.0 / u_max if u_max > 0.0 else 0.0
     p[P.SHAPE_0:P.SHAPE_0 + SHAPE_SIZE] = coef
+    set_axle_load(p, p[P.W_EXT])
     if table is not None:
         p[N_PARAM:] = table.packed()
     unset = [P(i).name for i in np.flatnonzero(np.isnan(p[:N_PARAM]))]
