@@ -3,12 +3,15 @@ Equations of motion of the wheelset, 2DOF (seed section 3) and 3DOF (seed sectio
 
 Compiled kernels on plain arrays (state: ``layout.State``, parameters: ``layout.P``,
 outputs: ``layout.Out``). One source per model (``_deriv2``, ``_deriv3``), compiled into
-specialised paths: ``deriv`` writes the state derivative and, in the same pass, the normal
-loads, creep forces and coefficients (what the node publishes is what the integrator
-used); ``rates_2scc``, ``rates_2dcc``, ``rates_3scc``, ``rates_3dcc`` write the derivative
-only, with the contact law fixed at compile time, for the integrator's stages. No
-allocation inside: callers pass the arrays. test/reference_kernels.py keeps the kernels as
-they were before this specialisation, and the tests hold these to them.
+specialised paths: ``deriv_2scc`` ... ``deriv_3dcc`` (and ``deriv``, which picks one by
+the packed vector) write the state derivative and, in the same pass, the normal loads,
+creep forces and coefficients (what the node publishes is what the integrator used);
+``rates_2scc``, ``rates_2dcc``, ``rates_3scc``, ``rates_3dcc`` return the derivative only,
+as a tuple, with the contact law fixed at compile time, for the integrator's stages. No
+allocation inside: callers pass the arrays. Under DCC the creep coefficients' yaw
+dependence comes from the checked polynomial of contact.shape_table (MODEL.md 3.5).
+test/reference_kernels.py keeps the kernels as they were before issue 13, and the tests
+hold these to them.
 
 3DOF (docs/MODEL.md section 4): y, psi, x and theta are integrated; z and phi follow the
 constraints seed Eqs. 21-22; the accelerations and the normal loads N_L, N_R are solved

@@ -56,6 +56,7 @@ def stiffness_bound(p, f11, f22, f33):
 # registers, as a C integrator holds them in local arrays): stores into caller arrays
 # between the stages would make every parameter load wait on them.
 assert N_STATE == 9, "the tuple helpers below"
+ZERO_STATE = (0.0,) * N_STATE  # the start of the stages' sum
 
 
 @njit(cache=True, inline="always")
@@ -66,7 +67,7 @@ def _store(s, y):
 
 @njit(cache=True, inline="always")
 def _axpy(y, c, k):
-    """Y + c k, element by element."""
+    """The sum y + c k, element by element."""
     return (y[0] + c * k[0], y[1] + c * k[1], y[2] + c * k[2], y[3] + c * k[3],
             y[4] + c * k[4], y[5] + c * k[5], y[6] + c * k[6], y[7] + c * k[7],
             y[8] + c * k[8])
@@ -93,11 +94,10 @@ def _rk4(rates, dcc, s, p, dt, n_steps):
         p, p[P.F11], p[P.F22], p[P.F33]) / STABILITY_LIMIT)))
     h = dt / nsub
     y = state_values(s)
-    zero = _axpy(y, -1.0, y)  # a tuple of the state's type (the sum's start)
     for step in range(n_steps):
         j = 0
         while j < nsub:
-            total = zero
+            total = ZERO_STATE
             stage_state = y
             for stage in range(4):
                 k, f11, f22, f33 = rates(stage_state, p)
