@@ -41,6 +41,13 @@ def state_values(s):
 
 
 @njit(cache=True, inline="always")
+def store_values(a, values):
+    """Write the N_STATE ``values`` (a tuple in State order) into the array ``a``."""
+    for i in range(N_STATE):
+        a[i] = values[i]
+
+
+@njit(cache=True, inline="always")
 def _shape(p, sin2yaw, cos2yaw, dcc):
     """Shape factors F11, F12, F22, F33 and Hertz m, n at the yaw angle psi of sin^2(psi)
     = ``sin2yaw``, cos(2 psi) = ``cos2yaw`` (DCC; independent of N): the checked series of
@@ -424,30 +431,22 @@ def _deriv3(s, p, out, dcc, want_out):
 # first start), and ``deriv``, which picks by ``p``.
 @njit(cache=True)
 def deriv_2scc(s, p, ds, out):
-    d = _deriv2(s, p, out, False, True)[0]
-    for i in range(N_STATE):
-        ds[i] = d[i]
+    store_values(ds, _deriv2(s, p, out, False, True)[0])
 
 
 @njit(cache=True)
 def deriv_2dcc(s, p, ds, out):
-    d = _deriv2(s, p, out, True, True)[0]
-    for i in range(N_STATE):
-        ds[i] = d[i]
+    store_values(ds, _deriv2(s, p, out, True, True)[0])
 
 
 @njit(cache=True)
 def deriv_3scc(s, p, ds, out):
-    d = _deriv3(s, p, out, False, True)[0]
-    for i in range(N_STATE):
-        ds[i] = d[i]
+    store_values(ds, _deriv3(s, p, out, False, True)[0])
 
 
 @njit(cache=True)
 def deriv_3dcc(s, p, ds, out):
-    d = _deriv3(s, p, out, True, True)[0]
-    for i in range(N_STATE):
-        ds[i] = d[i]
+    store_values(ds, _deriv3(s, p, out, True, True)[0])
 
 
 @njit(cache=True)

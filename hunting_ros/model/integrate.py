@@ -27,6 +27,7 @@ from .equations import (
     rates_3dcc,
     rates_3scc,
     state_values,
+    store_values,
     track_at,
 )
 from .layout import N_OUT, N_STATE, Out, P, State
@@ -57,12 +58,6 @@ def stiffness_bound(p, f11, f22, f33):
 # between the stages would make every parameter load wait on them.
 assert N_STATE == 9, "the tuple helpers below"
 ZERO_STATE = (0.0,) * N_STATE  # the start of the stages' sum
-
-
-@njit(cache=True, inline="always")
-def _store(s, y):
-    for i in range(N_STATE):
-        s[i] = y[i]
 
 
 @njit(cache=True, inline="always")
@@ -110,12 +105,12 @@ def _rk4(rates, dcc, s, p, dt, n_steps):
                     stage_state = _axpy(y, h if stage == 2 else 0.5 * h, k)
             new = _axpy(y, h / 6.0, total)
             if not _finite(new):
-                _store(s, y)
+                store_values(s, y)
                 return step, substeps
             y = new
             substeps += 1
             j += 1
-    _store(s, y)
+    store_values(s, y)
     return n_steps, substeps
 
 
