@@ -189,7 +189,7 @@ def test_shape_table_creep_coefficients_are_seed_eqs_32_35():
     """The kernel's f = F s^k equal seed Eqs. 32-35 on its own semi-axes (the formulas of
     creep_coefficients) within 1e-13, inside and outside the table's range.
     """
-    from hunting_ros.model.equations import deriv
+    from hunting_ros.model.kernels import deriv
     from hunting_ros.model.layout import N_OUT, N_STATE, Out, State
 
     p = pack(load_config(model="3dof", contact="dcc", axle_load=60000.0))

@@ -13,7 +13,7 @@ from scipy.integrate import solve_ivp
 from hunting_ros import cli
 from hunting_ros.analysis.continuation import Continuation, continue_case, summarise
 from hunting_ros.model import load_config, simulate
-from hunting_ros.model.equations import deriv
+from hunting_ros.model.kernels import deriv
 from hunting_ros.model.layout import N_OUT, N_STATE, State
 from hunting_ros.model.linear import hopf_speed
 from hunting_ros.model.periodic import Flow

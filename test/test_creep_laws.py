@@ -91,7 +91,7 @@ def _jacobian_columns(config):
     differ from the linear one by O(creepage) (Johnson-Vermeulen's -x/3), so the step is
     1e-9: that error is then ~3e-7 relative.
     """
-    from hunting_ros.model.equations import deriv
+    from hunting_ros.model.kernels import deriv
     from hunting_ros.model.layout import N_OUT, N_STATE, State
 
     p = pack(config)

@@ -5,7 +5,7 @@ import pytest
 from scipy.integrate import solve_ivp
 
 from hunting_ros.model import load_config, simulate
-from hunting_ros.model.equations import deriv
+from hunting_ros.model.kernels import deriv
 from hunting_ros.model.layout import N_OUT, N_STATE, State
 from hunting_ros.model.system import pack
 

@@ -9,13 +9,11 @@ import pytest
 import reference_kernels as ref
 
 from hunting_ros.model import Stepper, load_config
-from hunting_ros.model.equations import deriv, rates_2dcc, rates_2scc, rates_3dcc, rates_3scc
-from hunting_ros.model.integrate import rk4_steps
+from hunting_ros.model.kernels import KERNELS, deriv, rk4_steps
 from hunting_ros.model.layout import N_OUT, N_STATE, P, State
 from hunting_ros.model.system import pack
 
-RATES = {("2dof", "scc"): rates_2scc, ("2dof", "dcc"): rates_2dcc,
-         ("3dof", "scc"): rates_3scc, ("3dof", "dcc"): rates_3dcc}
+RATES = {case: kernel.rates for case, kernel in KERNELS.items()}
 CASES = [(m, c, extra) for m in ("2dof", "3dof") for c in ("scc", "dcc") for extra in (
     {}, {"creep_law": "shen_hedrick_elkins"}, {"creep_law": "polach"},
     {"track_irregularity": "erri_low", "axle_load": 120000.0})]
@@ -86,7 +84,9 @@ def test_rk4_runs_equal_the_reference(case):
     for speed in (55.0, 3.0):
         p = pack(config.replace(speed=speed))
         runs = []
-        for steps in (ref.rk4_steps, rk4_steps):
+        def table(s, p, dt, n, _work, _out):
+            return rk4_steps(s, p, dt, n)
+        for steps in (ref.rk4_steps, table):
             s = np.zeros(N_STATE)
             s[State.Y] = 0.006
             work, out = np.zeros((5, N_STATE)), np.zeros(N_OUT)
@@ -109,8 +109,8 @@ def test_rk4_runs_equal_the_reference(case):
 
 @pytest.mark.parametrize("model,contact", list(RATES))
 def test_stepper_case_functions_equal_the_dispatching_ones(model, contact):
-    """Stepper's own-case advance (compiled alone, for a node's first start) is rk4_steps
-    then deriv, bit for bit: state, derivative and every output.
+    """Stepper's advance (the case's own compiled function, for a node's first start) is
+    the table's rk4 then deriv, bit for bit: state, derivative and every output.
     """
     config = load_config(model=model, contact=contact, speed=45.0,
                          track_irregularity="erri_low", initial_lateral_displacement=0.004)
@@ -120,7 +120,7 @@ def test_stepper_case_functions_equal_the_dispatching_ones(model, contact):
     s = np.zeros(N_STATE)
     s[State.Y] = 0.004
     work, out = np.zeros((5, N_STATE)), np.zeros(N_OUT)
-    done, sub = rk4_steps(s, p, config.operating.time_step, 300, work, out)
+    done, sub = rk4_steps(s, p, config.operating.time_step, 300)
     deriv(s, p, work[0], out)
     assert (done, sub) == (300, stepper.substeps)
     assert np.array_equal(stepper.state, s)
@@ -148,7 +148,7 @@ def test_static_scale_is_the_kernels_own(model):
         s = np.zeros(N_STATE)
         s[State.Y] = 0.005
         work, out = np.zeros((5, N_STATE)), np.zeros(N_OUT)
-        rk4_steps(s, p, 0.0005, 2000, work, out)
+        rk4_steps(s, p, 0.0005, 2000)
         deriv(s, p, work[0], out)
         runs.append(np.concatenate([s, work[0], out]))
     assert np.array_equal(runs[0], runs[1]) and np.array_equal(runs[0], runs[2])
@@ -157,5 +157,5 @@ def test_static_scale_is_the_kernels_own(model):
     p[P.STATIC_SCALE] *= 1.01
     s = np.zeros(N_STATE)
     s[State.Y] = 0.005
-    rk4_steps(s, p, 0.0005, 2000, np.zeros((5, N_STATE)), np.zeros(N_OUT))
+    rk4_steps(s, p, 0.0005, 2000)
     assert not np.array_equal(s, runs[0][:N_STATE])

@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 
 from hunting_ros.model import Stepper, load_config, simulate
-from hunting_ros.model.equations import deriv, track_at
+from hunting_ros.model.equations import track_at
+from hunting_ros.model.kernels import deriv
 from hunting_ros.model.layout import N_OUT, N_STATE, Out, P, State
 from hunting_ros.model.params import ParameterError
 from hunting_ros.model.system import pack

@@ -9,8 +9,8 @@ def _numba_cache_dir() -> Path:
     """A numba cache folder keyed by the source of every model module.
 
     numba invalidates a cached kernel only when its own file changes, not when a kernel it
-    calls (in another file) does: advance_3dcc in integrate.py would keep running an old
-    equations.deriv_3dcc. Keying the folder by all sources makes any change recompile.
+    calls (in another file) does: kernels.advance_3dcc would keep running an old
+    equations.equations_3dof. Keying the folder by all sources makes any change recompile.
     """
     here = Path(__file__).resolve().parent
     digest = hashlib.sha256()

@@ -1,17 +1,15 @@
 """
 Equations of motion of the wheelset, 2DOF (seed section 3) and 3DOF (seed section 2).
 
-Compiled kernels on plain arrays (state: ``layout.State``, parameters: ``layout.P``,
-outputs: ``layout.Out``). One source per model (``_deriv2``, ``_deriv3``), compiled into
-specialised paths: ``deriv_2scc`` ... ``deriv_3dcc`` (and ``deriv``, which picks one by
-the packed vector) write the state derivative and, in the same pass, the normal loads,
-creep forces and coefficients (what the node publishes is what the integrator used);
-``rates_2scc``, ``rates_2dcc``, ``rates_3scc``, ``rates_3dcc`` return the derivative only,
-as a tuple, with the contact law fixed at compile time, for the integrator's stages. No
-allocation inside: callers pass the arrays. Under DCC the creep coefficients' yaw
-dependence comes from the checked polynomial of contact.shape_table (MODEL.md 3.5).
-test/reference_kernels.py keeps the kernels as they were before issue 13, and the tests
-hold these to them.
+Compiled code on plain arrays (state: ``layout.State``, parameters: ``layout.P``,
+outputs: ``layout.Out``). One source per model, ``equations_2dof`` and ``equations_3dof``,
+inlined into the per-case kernels of ``kernels.py`` (the table keyed by model and contact
+law): they return the state derivative as a tuple and, when asked, write in the same pass
+the normal loads, creep forces and coefficients into ``out`` (what the node publishes is
+what the integrator used). No allocation inside: callers pass the arrays. Under DCC the
+creep coefficients' yaw dependence comes from the checked polynomial of
+contact.shape_table (MODEL.md 3.5). test/reference_kernels.py keeps the kernels as they
+were before issue 13, and the tests hold these to them.
 
 3DOF (docs/MODEL.md section 4): y, psi, x and theta are integrated; z and phi follow the
 constraints seed Eqs. 21-22; the accelerations and the normal loads N_L, N_R are solved
@@ -125,7 +123,7 @@ def track_at(p, distance):
 
 
 @njit(cache=True, inline="always")
-def _deriv2(s, p, out, dcc, want_out):
+def equations_2dof(s, p, out, dcc, want_out):
     """Simplified 2DOF model (y, psi), seed section 3 with the switches of MODEL.md section 5.
 
     Linear trigonometry, constant x_dot = theta_dot = 0, equal static normal loads.
@@ -223,7 +221,7 @@ def _cross(ax, ay, az, bx, by, bz):
 
 
 @njit(cache=True, inline="always")
-def _deriv3(s, p, out, dcc, want_out):
+def equations_3dof(s, p, out, dcc, want_out):
     """Full 3DOF model, seed section 2 with every trigonometric term (MODEL.md section 4).
 
     Outputs into ``out`` only if ``want_out``; returns the largest f11, f22, f33 of the two
@@ -424,70 +422,3 @@ def _deriv3(s, p, out, dcc, want_out):
     out[Out.VY_REL] = vy_r
     out[Out.VYAW_REL] = vyaw_r
     return ds, max(c_l11, c_r11), max(c_l22, c_r22), max(c_l33, c_r33)
-
-
-# State derivative into ``ds`` and every output into ``out``, one compiled function per
-# model and contact law (a caller that knows its case compiles only that one: the node's
-# first start), and ``deriv``, which picks by ``p``.
-@njit(cache=True)
-def deriv_2scc(s, p, ds, out):
-    store_values(ds, _deriv2(s, p, out, False, True)[0])
-
-
-@njit(cache=True)
-def deriv_2dcc(s, p, ds, out):
-    store_values(ds, _deriv2(s, p, out, True, True)[0])
-
-
-@njit(cache=True)
-def deriv_3scc(s, p, ds, out):
-    store_values(ds, _deriv3(s, p, out, False, True)[0])
-
-
-@njit(cache=True)
-def deriv_3dcc(s, p, ds, out):
-    store_values(ds, _deriv3(s, p, out, True, True)[0])
-
-
-@njit(cache=True)
-def deriv(s, p, ds, out):
-    """State derivative into ``ds`` and every output of the model and contact law selected
-    by ``p`` (``p[P.MODEL3]``, ``p[P.DCC]``): what a caller publishes or records.
-    """
-    if p[P.MODEL3] > 0.5:
-        if p[P.DCC] > 0.5:
-            deriv_3dcc(s, p, ds, out)
-        else:
-            deriv_3scc(s, p, ds, out)
-    elif p[P.DCC] > 0.5:
-        deriv_2dcc(s, p, ds, out)
-    else:
-        deriv_2scc(s, p, ds, out)
-
-
-# The integrator's stages: (derivative, f11, f22, f33) with the model and contact fixed at
-# compile time, the creep coefficients in force being the largest of the two wheels'. The
-# state ``s`` may be an array or a tuple; the derivative is a tuple in State order, so an
-# integrator can hold its stages in registers (``p`` is passed as ``out``: never written).
-@njit(cache=True, inline="always")
-def rates_2scc(s, p):
-    """2DOF, static creep coefficients."""
-    return _deriv2(s, p, p, False, False)
-
-
-@njit(cache=True, inline="always")
-def rates_2dcc(s, p):
-    """2DOF, dynamic creep coefficients."""
-    return _deriv2(s, p, p, True, False)
-
-
-@njit(cache=True, inline="always")
-def rates_3scc(s, p):
-    """3DOF, static creep coefficients."""
-    return _deriv3(s, p, p, False, False)
-
-
-@njit(cache=True, inline="always")
-def rates_3dcc(s, p):
-    """3DOF, dynamic creep coefficients."""
-    return _deriv3(s, p, p, True, False)

@@ -13,13 +13,11 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import brentq, root
 
-from .equations import deriv
-from .layout import N_OUT, N_STATE, Out, P, State
+from .kernels import MODELS, kernel_of
+from .layout import N_OUT, Out, P, State
 from .params import Config
 from .system import pack, set_axle_load
 
-REDUCED_3DOF = (State.X, State.Y, State.YAW, State.VX, State.VY, State.VYAW, State.VSPIN)
-REDUCED_2DOF = (State.Y, State.YAW, State.VY, State.VYAW)
 _STEP = 1e-7  # central-difference step on every reduced state (m, rad, m/s, rad/s)
 
 
@@ -38,14 +36,14 @@ def perfect_track(config: Config, own_law: bool = False) -> Config:
 
 
 def reduced_states(config: Config) -> tuple[State, ...]:
-    """States kept by the linear model of ``config``'s model."""
-    return REDUCED_3DOF if config.options.model == "3dof" else REDUCED_2DOF
+    """States kept by the linear model of ``config``'s model (``kernels.MODELS``)."""
+    return MODELS[config.options.model].reduced
 
 
 def _rhs(p: np.ndarray, state: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    ds = np.zeros(N_STATE)
+    ds = np.zeros(len(state))
     out = np.zeros(N_OUT)
-    deriv(state, p, ds, out)
+    kernel_of(p).deriv(state, p, ds, out)
     return ds, out
 
 
@@ -54,18 +52,18 @@ def equilibrium(config: Config, p: np.ndarray | None = None) -> np.ndarray:
     small offsets that balance the conicity spin moments (docs/MODEL.md 4.5).
     """
     p = pack(perfect_track(config)) if p is None else p
-    state = np.zeros(N_STATE)
-    if config.options.model == "2dof":
-        return state
-    idx = list(REDUCED_3DOF)
+    n_state = MODELS[config.options.model].n_state
+    state = np.zeros(n_state)
+    idx = list(reduced_states(config))
 
     def residual(q: np.ndarray) -> np.ndarray:
-        s = np.zeros(N_STATE)
+        # the reduced states' rates (dSPIN/dt = theta_dot is free at equilibrium)
+        s = np.zeros(n_state)
         s[idx] = q
-        ds, _ = _rhs(p, s)
-        # dX/dt .. dVSPIN/dt except dSPIN/dt (= theta_dot, free at equilibrium)
-        return ds[[State.X, State.Y, State.YAW, State.VX, State.VY, State.VYAW, State.VSPIN]]
+        return _rhs(p, s)[0][idx]
 
+    if not np.any(residual(np.zeros(len(idx)))):  # the 2dof: centred and at rest exactly
+        return state
     sol = root(residual, np.zeros(len(idx)), method="hybr", options={"xtol": 1e-14})
     state[idx] = sol.x
     return state

@@ -15,8 +15,8 @@ import math
 
 import numpy as np
 
-from .integrate import rk4_steps
-from .layout import N_OUT, N_STATE, P, State
+from .kernels import kernel_for
+from .layout import P, State
 from .linear import equilibrium, jacobian, perfect_track, reduced_states
 from .params import Config
 from .system import pack
@@ -56,11 +56,10 @@ class Flow:
         self.yaw = self.states.index(State.YAW)
         self.vy = self.states.index(State.VY)
         self.scales = np.array([SCALES[name] for name in self.labels])
-        self._work = np.zeros((5, N_STATE))
-        self._out = np.zeros(N_OUT)
+        self.kernel = kernel_for(config)
 
     def _full(self, u: np.ndarray) -> np.ndarray:
-        s = np.zeros(N_STATE)
+        s = np.zeros(self.kernel.n_state)
         s[self._index] = u
         return s
 
@@ -71,7 +70,7 @@ class Flow:
         s = self._full(u)
         self.p[P.SPEED] = speed
         steps = max(1, math.ceil(period / self.dt - 1e-9))
-        done, _ = rk4_steps(s, self.p, period / steps, steps, self._work, self._out)
+        done, _ = self.kernel.rk4(s, self.p, period / steps, steps)
         if done != steps:
             return np.full(self.n, np.nan)
         return s[self._index]
@@ -87,7 +86,7 @@ class Flow:
         out = np.empty((samples, self.n))
         for k in range(samples):
             out[k] = s[self._index]
-            rk4_steps(s, self.p, period / steps, per, self._work, self._out)
+            self.kernel.rk4(s, self.p, period / steps, per)
         return out
 
     def equilibrium(self, speed: float) -> np.ndarray:

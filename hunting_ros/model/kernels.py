@@ -1,0 +1,246 @@
+"""
+The kernel table: every compiled function of each (model, contact law) case, in one place.
+
+A case's functions are specialised at compile time (the model's equations and the
+contact law inlined), so each is a small wrapper here around one source: the model's
+``equations.equations_2dof`` / ``equations_3dof`` and the method's loops in ``rk4.py``.
+Everything that runs a model (``Stepper``, ``trace``, the linearisation, the shooting of
+periodic orbits) looks its case up in :data:`KERNELS` once; nothing else dispatches on the
+model or the contact law. A caller that knows its case compiles only that case (a node's
+first start); numba caches each function on disk.
+
+Per case, :class:`Kernel` holds
+
+- ``rates(s, p)`` -> (derivative tuple, f11, f22, f33): the integrator's stages (inlined);
+- ``deriv(s, p, ds, out)``: the derivative into ``ds`` and every output into ``out``;
+- ``rk4(s, p, dt, n)`` -> (steps done, substeps): ``n`` outer steps in place;
+- ``advance(s, p, dt, n, work, out)``: ``rk4`` then ``deriv`` at the final state into
+  ``work[0]`` and ``out`` (what the node publishes);
+- ``record(s, p, dt, n_samples, every, speed_rate, rec)``: sampled runs (sweeps, ramps);
+- ``lanes(states, ps, dt, n_samples, every, rec, done)``: ``record`` over numba's threads.
+
+Adding a model: its equations in ``equations.py``, a :class:`ModelSpec` in :data:`MODELS`
+and one block of wrappers per contact law below, with its row in :data:`KERNELS`.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+from numba import njit
+
+from .equations import equations_2dof, equations_3dof, store_values
+from .layout import N_OUT, N_STATE, P, State
+from .rk4 import lanes_loop, record_loop, rk4_loop
+
+
+@dataclass(frozen=True)
+class ModelSpec:
+    """What the drivers need to know of a model besides its compiled functions."""
+
+    name: str
+    n_state: int  # length of the state vector (layout.State)
+    reduced: tuple[State, ...]  # the linearisation's states (the spin angle is ignorable)
+    description: str
+
+
+MODELS = {
+    "2dof": ModelSpec("2dof", N_STATE, (State.Y, State.YAW, State.VY, State.VYAW),
+                      "simplified lateral/yaw model, seed section 3"),
+    "3dof": ModelSpec("3dof", N_STATE, (State.X, State.Y, State.YAW, State.VX, State.VY,
+                                        State.VYAW, State.VSPIN),
+                      "full model with every trigonometric term, seed section 2"),
+}
+
+
+# ----- 2dof, static coefficients (seed Table 2) -----
+@njit(cache=True, inline="always")
+def rates_2scc(s, p):
+    return equations_2dof(s, p, p, False, False)  # ``p`` as ``out``: never written
+
+
+@njit(cache=True)
+def deriv_2scc(s, p, ds, out):
+    store_values(ds, equations_2dof(s, p, out, False, True)[0])
+
+
+@njit(cache=True)
+def rk4_2scc(s, p, dt, n_steps):
+    return rk4_loop(rates_2scc, False, s, p, dt, n_steps)
+
+
+@njit(cache=True)
+def advance_2scc(s, p, dt, n_steps, work, out):
+    done, substeps = rk4_2scc(s, p, dt, n_steps)
+    deriv_2scc(s, p, work[0], out)
+    return done, substeps
+
+
+@njit(cache=True)
+def record_2scc(s, p, dt, n_samples, every, speed_rate, rec):
+    return record_loop(rk4_2scc, s, p, dt, n_samples, every, speed_rate, rec)
+
+
+@njit(cache=True, parallel=True)
+def lanes_2scc(states, ps, dt, n_samples, every, rec, done):
+    lanes_loop(record_2scc, states, ps, dt, n_samples, every, rec, done)
+
+
+# ----- 2dof, dynamic coefficients (seed Eqs. 32-47) -----
+@njit(cache=True, inline="always")
+def rates_2dcc(s, p):
+    return equations_2dof(s, p, p, True, False)
+
+
+@njit(cache=True)
+def deriv_2dcc(s, p, ds, out):
+    store_values(ds, equations_2dof(s, p, out, True, True)[0])
+
+
+@njit(cache=True)
+def rk4_2dcc(s, p, dt, n_steps):
+    return rk4_loop(rates_2dcc, True, s, p, dt, n_steps)
+
+
+@njit(cache=True)
+def advance_2dcc(s, p, dt, n_steps, work, out):
+    done, substeps = rk4_2dcc(s, p, dt, n_steps)
+    deriv_2dcc(s, p, work[0], out)
+    return done, substeps
+
+
+@njit(cache=True)
+def record_2dcc(s, p, dt, n_samples, every, speed_rate, rec):
+    return record_loop(rk4_2dcc, s, p, dt, n_samples, every, speed_rate, rec)
+
+
+@njit(cache=True, parallel=True)
+def lanes_2dcc(states, ps, dt, n_samples, every, rec, done):
+    lanes_loop(record_2dcc, states, ps, dt, n_samples, every, rec, done)
+
+
+# ----- 3dof, static coefficients -----
+@njit(cache=True, inline="always")
+def rates_3scc(s, p):
+    return equations_3dof(s, p, p, False, False)
+
+
+@njit(cache=True)
+def deriv_3scc(s, p, ds, out):
+    store_values(ds, equations_3dof(s, p, out, False, True)[0])
+
+
+@njit(cache=True)
+def rk4_3scc(s, p, dt, n_steps):
+    return rk4_loop(rates_3scc, False, s, p, dt, n_steps)
+
+
+@njit(cache=True)
+def advance_3scc(s, p, dt, n_steps, work, out):
+    done, substeps = rk4_3scc(s, p, dt, n_steps)
+    deriv_3scc(s, p, work[0], out)
+    return done, substeps
+
+
+@njit(cache=True)
+def record_3scc(s, p, dt, n_samples, every, speed_rate, rec):
+    return record_loop(rk4_3scc, s, p, dt, n_samples, every, speed_rate, rec)
+
+
+@njit(cache=True, parallel=True)
+def lanes_3scc(states, ps, dt, n_samples, every, rec, done):
+    lanes_loop(record_3scc, states, ps, dt, n_samples, every, rec, done)
+
+
+# ----- 3dof, dynamic coefficients -----
+@njit(cache=True, inline="always")
+def rates_3dcc(s, p):
+    return equations_3dof(s, p, p, True, False)
+
+
+@njit(cache=True)
+def deriv_3dcc(s, p, ds, out):
+    store_values(ds, equations_3dof(s, p, out, True, True)[0])
+
+
+@njit(cache=True)
+def rk4_3dcc(s, p, dt, n_steps):
+    return rk4_loop(rates_3dcc, True, s, p, dt, n_steps)
+
+
+@njit(cache=True)
+def advance_3dcc(s, p, dt, n_steps, work, out):
+    done, substeps = rk4_3dcc(s, p, dt, n_steps)
+    deriv_3dcc(s, p, work[0], out)
+    return done, substeps
+
+
+@njit(cache=True)
+def record_3dcc(s, p, dt, n_samples, every, speed_rate, rec):
+    return record_loop(rk4_3dcc, s, p, dt, n_samples, every, speed_rate, rec)
+
+
+@njit(cache=True, parallel=True)
+def lanes_3dcc(states, ps, dt, n_samples, every, rec, done):
+    lanes_loop(record_3dcc, states, ps, dt, n_samples, every, rec, done)
+
+
+@dataclass(frozen=True)
+class Kernel:
+    """The compiled functions of one (model, contact law) case (module docstring)."""
+
+    model: ModelSpec
+    contact: str
+    rates: Callable
+    deriv: Callable
+    rk4: Callable
+    advance: Callable
+    record: Callable
+    lanes: Callable
+
+    @property
+    def n_state(self) -> int:
+        """Length of the state vector."""
+        return self.model.n_state
+
+    def work(self) -> tuple[np.ndarray, np.ndarray]:
+        """Scratch arrays for ``advance``: (work (5, n_state), out (N_OUT,))."""
+        return np.zeros((5, self.n_state)), np.zeros(N_OUT)
+
+
+KERNELS = {
+    ("2dof", "scc"): Kernel(MODELS["2dof"], "scc", rates_2scc, deriv_2scc, rk4_2scc,
+                            advance_2scc, record_2scc, lanes_2scc),
+    ("2dof", "dcc"): Kernel(MODELS["2dof"], "dcc", rates_2dcc, deriv_2dcc, rk4_2dcc,
+                            advance_2dcc, record_2dcc, lanes_2dcc),
+    ("3dof", "scc"): Kernel(MODELS["3dof"], "scc", rates_3scc, deriv_3scc, rk4_3scc,
+                            advance_3scc, record_3scc, lanes_3scc),
+    ("3dof", "dcc"): Kernel(MODELS["3dof"], "dcc", rates_3dcc, deriv_3dcc, rk4_3dcc,
+                            advance_3dcc, record_3dcc, lanes_3dcc),
+}
+
+
+def kernel_for(config) -> Kernel:
+    """The kernel of a configuration's model and contact law."""
+    return KERNELS[(config.options.model, config.options.contact)]
+
+
+def kernel_of(p: np.ndarray) -> Kernel:
+    """The kernel of a packed parameter vector (its MODEL3 and DCC slots)."""
+    model = "3dof" if p[P.MODEL3] > 0.5 else "2dof"
+    return KERNELS[(model, "dcc" if p[P.DCC] > 0.5 else "scc")]
+
+
+def deriv(s: np.ndarray, p: np.ndarray, ds: np.ndarray, out: np.ndarray) -> None:
+    """State derivative into ``ds`` and every output into ``out``, for ``p``'s case."""
+    kernel_of(p).deriv(s, p, ds, out)
+
+
+def rk4_steps(s: np.ndarray, p: np.ndarray, dt: float, n_steps: int) -> tuple[int, int]:
+    """``n_steps`` outer RK4 steps of ``dt`` in place, for ``p``'s case (rk4.rk4_loop).
+
+    :returns: (steps done, substeps done)
+    """
+    return kernel_of(p).rk4(s, p, dt, n_steps)

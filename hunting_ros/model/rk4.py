@@ -1,0 +1,152 @@
+"""
+The method: fixed-step RK4 with stiffness-limited substeps, written once for every case.
+
+The creep forces damp like 2 f/(m V): stiff at low speed (about 7e3 1/s for the 2dof
+lateral mode and 4e4 1/s for the 3dof longitudinal/spin mode at 1 m/s). Each outer step
+of ``time_step`` is split into the fewest equal RK4 substeps that keep h * rho <= 2 (RK4's
+real-axis stability bound is 2.785), rho estimated from the creep coefficients in force at
+the start of the step. The outer step stays fixed, so the node steps on a regular grid and a
+run is deterministic. Accuracy against scipy's Radau is measured in test/test_integrate.py.
+
+The loops here take the case's compiled functions as arguments and are inlined into the
+per-case kernels of ``kernels.py`` (numba caches a function that calls them, not one that
+is handed a function by Python). The drivers (``Stepper``, ``trace``) are in
+``integrate.py``.
+"""
+
+import math
+
+from numba import njit, prange
+
+from .equations import state_values, store_values, track_at
+from .layout import N_STATE, P, State
+
+STABILITY_LIMIT = 2.0  # h * rho kept at or below this (RK4 real-axis bound 2.785)
+RECORD_COLUMNS = ("y", "yaw", "vy", "vyaw", "speed")  # a record row: on the track, + V
+
+
+@njit(cache=True, inline="always")
+def stiffness_bound(p, f11, f22, f33):
+    """Largest creep-damping rate rho [1/s] of the creep coefficients in force (the
+    largest of the two wheels' f11, f22, f33).
+    """
+    m, iz = p[P.M], p[P.IZ]
+    lateral = 2.0 * f11 / m * 1.1  # 1.1: roll gain of the lateral creepage
+    yaw = 2.0 * (f33 * p[P.A] ** 2 + f22) / iz
+    rho = max(lateral, yaw)
+    if p[P.MODEL3] > 0.5:
+        rolling = 2.0 * f33 * (1.0 / m + p[P.R0] ** 2 / p[P.IY])
+        rho = max(rho, rolling)
+    return rho / p[P.SPEED] + math.sqrt(p[P.KR] / m)
+
+
+# The integrator holds the state and its stages as tuples of the N_STATE values (in
+# registers, as a C integrator holds them in local arrays): stores into caller arrays
+# between the stages would make every parameter load wait on them. Both models share the
+# nine-value state of layout.State (the 2dof holds x, theta and their rates at 0).
+assert N_STATE == 9, "the tuple helpers below"
+ZERO_STATE = (0.0,) * N_STATE  # the start of the stages' sum
+
+
+@njit(cache=True, inline="always")
+def axpy(y, c, k):
+    """The sum y + c k, element by element."""
+    return (y[0] + c * k[0], y[1] + c * k[1], y[2] + c * k[2], y[3] + c * k[3],
+            y[4] + c * k[4], y[5] + c * k[5], y[6] + c * k[6], y[7] + c * k[7],
+            y[8] + c * k[8])
+
+
+@njit(cache=True, inline="always")
+def finite(y):
+    """Whether every value of the state tuple is finite."""
+    for i in range(N_STATE):
+        if not math.isfinite(y[i]):
+            return False
+    return True
+
+
+@njit(cache=True, inline="always")
+def rk4_loop(rates, dcc, s, p, dt, n_steps):
+    """Classical RK4 on the derivative-only kernel ``rates`` (inlined where this is, in
+    a case's ``rk4``: one compiled loop per kernel, the kernel inlined at its one call site,
+    the four stages being a loop); ``dcc``: the coefficients vary, so the stiffness bound
+    is taken at each step. The stages are summed as k1 + 2 k2 + 2 k3 + k4, left to right.
+
+    :returns: (steps done, substeps done); fewer steps than asked if the state went
+        non-finite (``s`` is then left at the last finite value)
+    """
+    substeps = 0
+    # static coefficients: the bound is the table's, once per call (the speed is fixed)
+    nsub = 1 if dcc else max(1, int(math.ceil(dt * stiffness_bound(
+        p, p[P.F11], p[P.F22], p[P.F33]) / STABILITY_LIMIT)))
+    h = dt / nsub
+    y = state_values(s)
+    for step in range(n_steps):
+        j = 0
+        while j < nsub:
+            total = ZERO_STATE
+            stage_state = y
+            for stage in range(4):
+                k, f11, f22, f33 = rates(stage_state, p)
+                if stage == 0 and j == 0 and dcc:  # the bound at the step's start
+                    rho = stiffness_bound(p, f11, f22, f33)
+                    nsub = max(1, int(math.ceil(dt * rho / STABILITY_LIMIT)))
+                    h = dt / nsub
+                total = axpy(total, 1.0 if stage == 0 or stage == 3 else 2.0, k)
+                if stage < 3:
+                    stage_state = axpy(y, h if stage == 2 else 0.5 * h, k)
+            new = axpy(y, h / 6.0, total)
+            if not finite(new):
+                store_values(s, y)
+                return step, substeps
+            y = new
+            substeps += 1
+            j += 1
+    store_values(s, y)
+    return n_steps, substeps
+
+
+@njit(cache=True, inline="always")
+def record_loop(rk4, s, p, dt, n_samples, every, speed_rate, rec):
+    """Advance ``s`` by ``n_samples * every`` steps of the case's ``rk4``, recording y, psi,
+    y_dot, psi_dot on the track and the speed (RECORD_COLUMNS) into ``rec[k]`` every
+    ``every`` steps; the speed changes by ``speed_rate`` [m/s^2] per simulated second (0:
+    constant; the ramp of the GENSYS one-run method).
+
+    :returns: number of samples recorded (fewer if the state went non-finite)
+    """
+    v0 = p[P.SPEED]
+    steps = 0
+    for k in range(n_samples):
+        if speed_rate != 0.0:
+            for _ in range(every):
+                p[P.SPEED] = max(v0 + speed_rate * steps * dt, 0.1)
+                done, _sub = rk4(s, p, dt, 1)
+                if done != 1:
+                    return k
+                steps += 1
+        else:
+            done, _sub = rk4(s, p, dt, every)
+            if done != every:
+                return k
+            steps += every
+        # on the track: relative to the rails' alignment (identical on a perfect track)
+        yt, dyt, ddyt = track_at(p, s[State.DIST])
+        rec[k, 0] = s[State.Y] - yt
+        rec[k, 1] = s[State.YAW] - dyt
+        rec[k, 2] = s[State.VY] - p[P.SPEED] * dyt
+        rec[k, 3] = s[State.VYAW] - p[P.SPEED] * ddyt
+        rec[k, 4] = p[P.SPEED]
+    return n_samples
+
+
+@njit(cache=True, inline="always")
+def lanes_loop(record, states, ps, dt, n_samples, every, rec, done):
+    """The case's ``record`` (constant speed) on independent lanes, one per row of
+    ``states`` and ``ps`` (e.g. the speeds of a sweep), spread over numba's threads: each
+    lane runs exactly the single-run code, so it equals a run of its own bit for bit.
+
+    :param rec: (lanes, n_samples, 5); ``done[lane]`` gets the samples recorded
+    """
+    for lane in prange(states.shape[0]):
+        done[lane] = record(states[lane], ps[lane], dt, n_samples, every, 0.0, rec[lane])
