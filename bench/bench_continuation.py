@@ -48,8 +48,8 @@ def main() -> None:
         cycles, summary = runs[0][1], runs[0][2]
         verdict = "-" if target is None else f"<{target:g}"
         print(f"{name:16} {median:9.2f} {min(walls):7.2f} {max(walls):7.2f} {verdict:>7} "
-              f"{cycles:7d} {1000 * median / cycles:9.1f}  {summary['hopf_speed_mps']} -> "
-              f"{summary['flange_onset_speed_mps']}"
+              f"{cycles:7d} {1000 * median / cycles:9.1f}  {summary['hopf_speed']} -> "
+              f"{summary['flange_onset_speed']}"
               + ("" if target is None or median < target else "  TARGET MISSED"))
 
 

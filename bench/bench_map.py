@@ -12,11 +12,11 @@ import time
 
 import numpy as np
 
-from hunting_ros.analysis.maps import parse_axis, speed_grid_of, stability_map
+from hunting_ros.analysis.maps import parse_axis, stability_map
 from hunting_ros.model import load_config
 
 
-def timed(**kwargs) -> tuple[float, dict]:
+def timed(**kwargs):
     start = time.perf_counter()
     result = stability_map(load_config(track_irregularity="none"), cache=None, **kwargs)
     return time.perf_counter() - start, result
@@ -35,26 +35,26 @@ def main() -> None:
     args = parser.parse_args()
     lam, load = parse_axis("lam=0.02:0.40:20"), parse_axis("axle_load=0:150000:16")
     wall, linear = timed(model="3dof", contact="dcc", axes=[lam, load], jobs=args.jobs)
-    grid = speed_grid_of(linear)
+    grid = linear.grid()
     print(f"linear map 20 x 16 (lam x axle_load), 3dof dcc, {args.jobs} processes: "
-          f"{wall:.1f} s wall, {len(linear['points'])} points, "
+          f"{wall:.1f} s wall, {len(linear.points)} points, "
           f"{np.isfinite(grid).sum()} with a critical speed")
     trend("V_cr [m/s] against lam at 0 kN", grid[:, 0], list(lam.values))
     trend("V_cr [m/s] against axle load [N] at lam = 0.04 (DCC)", grid[1, :],
           list(load.values))
     _, scc = timed(model="3dof", contact="scc", axes=[load], jobs=args.jobs)
-    trend("V_cr [m/s] against axle load [N] at the nominal lam (SCC)", speed_grid_of(scc),
+    trend("V_cr [m/s] against axle load [N] at the nominal lam (SCC)", scc.grid(),
           list(load.values))
     if args.skip_nonlinear:
         return
     lam10, load8 = parse_axis("lam=0.03:0.30:10"), parse_axis("axle_load=0:140000:8")
     wall, nonlinear = timed(model="3dof", contact="dcc", axes=[lam10, load8], jobs=args.jobs,
                             nonlinear="ramp", speed_max=80.0)
-    nl = speed_grid_of(nonlinear, "nonlinear_critical_speed_mps")
+    nl = nonlinear.grid("nonlinear")
     print(f"nonlinear map 10 x 8 (ramp, speed max 80 m/s), 3dof dcc, {args.jobs} processes: "
           f"{wall:.1f} s wall, {np.isfinite(nl).sum()} of {nl.size} points with a "
           "nonlinear critical speed")
-    lin = speed_grid_of(nonlinear)
+    lin = nonlinear.grid()
     both = np.isfinite(nl) & np.isfinite(lin)
     print(f"  nonlinear below linear by {np.median((lin - nl)[both]):.2f} m/s (median), "
           f"{(lin - nl)[both].min():.2f} to {(lin - nl)[both].max():.2f}")

@@ -20,7 +20,8 @@ import sys
 import tempfile
 import time
 
-from hunting_ros.analysis.sweep import Case, run_point, run_points, run_tasks, speed_grid
+from hunting_ros.analysis.sweep import Case, run_point, run_points, speed_grid
+from hunting_ros.analysis.tasks import run_tasks
 from hunting_ros.model.params import Config, to_flat
 
 
@@ -40,7 +41,7 @@ def one_branch_sweep(how: str = "points", track: str | None = None) -> tuple[flo
     else:
         tasks = [(run_point, (flat, case, v, "small", 20.0)) for v in speeds]
         points = run_tasks(tasks, jobs=os.cpu_count() if how == "processes" else 1)
-    return time.perf_counter() - start, sum(p["simulated_s"] for p in points)
+    return time.perf_counter() - start, sum(p.simulated for p in points)
 
 
 def main() -> None:

@@ -22,7 +22,7 @@ sys.meta_path.insert(0, Block())
 def _modules_outside_ros():
     for path in sorted(PACKAGE.rglob("*.py")):
         rel = path.relative_to(PACKAGE.parent).with_suffix("")
-        if "ros" in rel.parts[1:2]:
+        if "ros" in rel.parts[1:2] or rel.name == "__main__":  # __main__ runs, not imports
             continue
         parts = list(rel.parts)
         if parts[-1] == "__init__":

@@ -162,8 +162,8 @@ def test_multipliers_trivial_and_stability_along_the_branch(nominal):
         assert p.stable
     summary = summarise(branches)
     assert summary["hopf_type"] == "supercritical"
-    assert summary["fold_speeds_mps"] == summary["period_doubling_speeds_mps"] == []
-    onset = summary["flange_onset_speed_mps"]
+    assert summary["fold_speeds"] == summary["period_doubling_speeds"] == ()
+    onset = summary["flange_onset_speed"]
     below = max(p.speed for p in main.points if not p.flange)
     above = min(p.speed for p in main.points if p.flange)
     assert below < onset < above and 50.0 < onset < 52.0
@@ -179,7 +179,7 @@ def test_halved_time_step_and_arclength_step_move_the_special_points_little(nomi
                                     30.0, 55.0))
     shorter = summarise(continue_case(config, 30.0, 55.0, step_max=0.25))
     for other in (finer, shorter):
-        for key in ("hopf_speed_mps", "flange_onset_speed_mps"):
+        for key in ("hopf_speed", "flange_onset_speed"):
             assert abs(other[key] - reference[key]) < 0.01, (key, other[key], reference[key])
 
 
@@ -194,7 +194,7 @@ def test_the_brute_force_period_doubling_claims_are_stable_period_one(model, con
     branches = continue_case(seed(model=model, contact=contact, axle_load=load), 30.0,
                              speed + 2.0)
     summary = summarise(branches)
-    assert summary["period_doubling_speeds_mps"] == []
+    assert summary["period_doubling_speeds"] == ()
     for p in branches[0].points:
         if abs(p.speed - speed) < 1.5:
             real = p.multipliers[np.abs(p.multipliers.imag) < 1e-7].real
@@ -340,10 +340,10 @@ def test_saturated_3dof_folds_and_the_bistability_they_imply():
                   friction_coefficient=0.15)
     branches = continue_case(config, 30.0, 53.0)
     summary = summarise(branches)
-    assert abs(summary["hopf_speed_mps"] - 51.66) < 0.02
-    low, high = sorted(summary["fold_speeds_mps"])
+    assert abs(summary["hopf_speed"] - 51.66) < 0.02
+    low, high = sorted(summary["fold_speeds"])
     assert abs(high - 51.76) < 0.02 and abs(low - 50.13) < 0.02
-    assert summary["nonlinear_critical_speed_mps"] == low
+    assert summary["nonlinear_critical_speed"] == low
     main = branches[0].points
     unstable = min((p for p in main if not p.stable), key=lambda p: abs(p.speed - 51.0))
     upper = sorted((p for p in main if p.stable and p.amplitude_y > 1e-3),
@@ -400,7 +400,7 @@ def test_dask_continuation_equals_the_local_one():
                                   dashboard_address=None) as cluster:
         remote = continuation_cases(cases, seed(), 30.0, 50.0,
                                     scheduler=cluster.scheduler_address)
-    assert json.dumps(remote) == json.dumps(local)
+    assert [r.to_json() for r in remote] == [r.to_json() for r in local]
 
 
 @pytest.mark.slow
@@ -413,7 +413,7 @@ def test_folds_move_little_with_a_halved_time_step():
     folds = []
     for dt in (config.operating.time_step, config.operating.time_step / 2):
         summary = summarise(continue_case(config.replace(time_step=dt), 30.0, 52.5))
-        folds.append(sorted(summary["fold_speeds_mps"]))
+        folds.append(sorted(summary["fold_speeds"]))
     assert len(folds[0]) == len(folds[1]) == 2
     assert np.abs(np.subtract(*folds)).max() < 0.01, folds
 

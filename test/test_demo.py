@@ -39,5 +39,5 @@ def test_analyze_ramp_recording_matches_sweep(tmp_path, capsys):
     assert {p["branch"] for p in analysis["points"]} >= {"up", "down"}
     assert (tmp_path / "a.png").stat().st_size > 10_000
     result = resimulate(load_run(bag))
-    assert result["max_abs_y_deviation_m"] == 0.0
+    assert result.max_abs_y_deviation == 0.0
     capsys.readouterr()

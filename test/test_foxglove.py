@@ -51,7 +51,7 @@ def test_foxglove_decodes_every_message_of_every_topic(recording, mode):
     the counts equal `hunting info --json`, and the values are plausible in SI units.
     """
     topics = _foxglove(mode, sorted(recording.glob("*.mcap")))
-    expected = info(recording)["topics"]
+    expected = info(recording).topics
     assert {t: v["count"] for t, v in topics.items()} == {t: v["count"]
                                                           for t, v in expected.items()}
     assert all(v["errors"] == 0 for v in topics.values()), {
@@ -105,21 +105,21 @@ def test_repair_of_a_killed_bag_opens_in_every_reader(tmp_path):
         proc.send_signal(signal.SIGKILL)
         proc.wait(timeout=30)
     before = info(bag)
-    assert not before["complete"] and before["needs_repair"] and before["message_count"] > 0
+    assert not before.complete and before.needs_repair and before.message_count > 0
     with pytest.raises(Exception):  # noqa: B017 - any of the stock readers' errors
         with open(file, "rb") as handle:
             list(make_reader(handle).iter_messages())
     assert cli(["repair", str(bag), "-o", str(tmp_path / "fixed")]) == 0
     fixed = tmp_path / "fixed"
     after = info(fixed)
-    assert after["complete"] and not after["needs_repair"]
-    assert after["message_count"] == before["message_count"]
+    assert after.complete and not after.needs_repair
+    assert after.message_count == before.message_count
     with AnyReader([fixed]) as reader:
-        assert sum(1 for _ in reader.messages()) == after["message_count"]
+        assert sum(1 for _ in reader.messages()) == after.message_count
     with open(next(fixed.glob("*.mcap")), "rb") as handle:
-        assert sum(1 for _ in make_reader(handle).iter_messages()) == after["message_count"]
+        assert sum(1 for _ in make_reader(handle).iter_messages()) == after.message_count
     topics = _foxglove("indexed", sorted(fixed.glob("*.mcap")))
-    assert sum(v["count"] for v in topics.values()) == after["message_count"]
+    assert sum(v["count"] for v in topics.values()) == after.message_count
     assert all(v["errors"] == 0 for v in topics.values())
     meta = yaml.safe_load((fixed / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
-    assert meta["message_count"] == after["message_count"]
+    assert meta["message_count"] == after.message_count

@@ -237,17 +237,17 @@ def test_what_info_says_of_them(corpus, tmp_path):
     from hunting_ros.recording.runs import load_run
 
     last = info(corpus["missing_last_byte"])
-    assert not last["complete"] and any("closing magic" in x for x in last["lost"])
+    assert not last.complete and any("closing magic" in x for x in last.lost)
     for name in ("fifo", "text_file", "empty"):
         with pytest.raises(RecordingError):
             info(corpus[name])
     split = info(corpus["split_one_bad"])
-    assert split["message_count"] > 1000 and any("split_one_bad_1" in x for x in split["lost"])
-    assert [f["readable"] for f in split["files"]] == [True, False]
+    assert split.message_count > 1000 and any("split_one_bad_1" in x for x in split.lost)
+    assert [f.readable for f in split.files] == [True, False]
     bomb = info(corpus["decompression_bomb"])
-    assert bomb["message_count"] == 0 and any("cap" in x for x in bomb["lost"])
-    assert info(corpus["bomb_within_cap"])["message_count"] > 0 or \
-        any("bomb" in x for x in info(corpus["bomb_within_cap"])["lost"])
+    assert bomb.message_count == 0 and any("cap" in x for x in bomb.lost)
+    assert info(corpus["bomb_within_cap"]).message_count > 0 or \
+        any("bomb" in x for x in info(corpus["bomb_within_cap"]).lost)
     with pytest.raises(RecordingError, match="cannot decode its wheelset_state"):
         load_run(corpus["garbage_schema"])
     with pytest.raises(RecordingError, match="stored configuration unreadable"):

@@ -109,7 +109,7 @@ def test_readme_table_is_current():
     """The README's table is the CLI's output for the shipped config (it cannot go stale)."""
     from pathlib import Path
 
-    from hunting_ros.analysis.critical_speed import markdown_table
+    from hunting_ros.analysis.report import critical_speed_markdown as markdown_table
 
     readme = (Path(__file__).resolve().parents[1] / "README.md").read_text()
     assert markdown_table(critical_speed_table(seed_config())) in readme

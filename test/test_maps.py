@@ -9,12 +9,8 @@ import pytest
 
 from hunting_ros import cli
 from hunting_ros.analysis.critical_speed import linear_critical_speed
-from hunting_ros.analysis.maps import (
-    PointCache,
-    parse_axis,
-    speed_grid_of,
-    stability_map,
-)
+from hunting_ros.analysis.maps import PointCache, parse_axis, stability_map
+from hunting_ros.analysis.results import MapPoint
 from hunting_ros.model import load_config
 from hunting_ros.model.params import ParameterError
 
@@ -41,13 +37,12 @@ def test_a_map_point_is_what_critical_speed_says():
     result = stability_map(seed(), "3dof", "dcc", [parse_axis("lam=0.1,0.2"),
                                                    parse_axis("axle_load=0,18000")],
                            cache=None)
-    for point in result["points"]:
-        values = point["values"]
-        expected = linear_critical_speed(seed(model="3dof", contact="dcc", **values))
-        assert point["linear_critical_speed_mps"] == round(expected.speed, 4), values
+    for point in result.points:
+        expected = linear_critical_speed(seed(model="3dof", contact="dcc", **point.values))
+        assert point.linear_critical_speed == expected.speed, point.values
     nominal = linear_critical_speed(seed(model="3dof", contact="dcc"))
-    assert result["nominal"]["linear_critical_speed_mps"] == round(nominal.speed, 4)
-    assert result["nominal"]["values"] == {"lam": 0.05, "axle_load": 0.0}
+    assert result.nominal.linear_critical_speed == nominal.speed
+    assert result.nominal.values == {"lam": 0.05, "axle_load": 0.0}
 
 
 def test_local_processes_and_dask_give_the_same_map():
@@ -59,7 +54,7 @@ def test_local_processes_and_dask_give_the_same_map():
                                   dashboard_address=None) as cluster:
         remote = stability_map(seed(), "2dof", "dcc", axes, cache=None,
                                scheduler=cluster.scheduler_address)
-    assert serial["points"] == local["points"] == remote["points"]
+    assert serial.points == local.points == remote.points
 
 
 class Interrupt(Exception):
@@ -88,7 +83,9 @@ def test_an_interrupted_map_resumes_from_its_cache(tmp_path):
                             progress=lambda done, total: starts.append((done, total)))
     assert starts[0] == (4, 10) and sum(d for d, _ in starts) == 10
     whole = stability_map(seed(), "2dof", "dcc", axes, cache=None)
-    assert resumed["points"] == whole["points"] and resumed["nominal"] == whole["nominal"]
+    # the cache keeps what the JSON shows: the speeds to 4 decimals
+    assert [p.to_json() for p in resumed.points] == [p.to_json() for p in whole.points]
+    assert resumed.nominal.to_json() == whole.nominal.to_json()
     # a torn last line (killed while writing): every whole line still counts
     text = cache.read_text()
     cache.write_text(text + '{"values": {"lam": 0.1, "axl')
@@ -105,7 +102,7 @@ def test_an_interrupted_map_resumes_from_its_cache(tmp_path):
 
 def test_cache_header_names_the_request(tmp_path):
     store = PointCache(tmp_path / "c.jsonl", "abc")
-    store.add({"values": {"lam": 0.1}, "linear_critical_speed_mps": 30.0})
+    store.add(MapPoint({"lam": 0.1}, 30.0, 1.5, "ok"))
     store.close()
     lines = (tmp_path / "c.jsonl").read_text().splitlines()
     assert json.loads(lines[0]) == {"request": "abc"} and len(lines) == 2
@@ -114,11 +111,11 @@ def test_cache_header_names_the_request(tmp_path):
 
 def test_trends_critical_speed_falls_with_conicity_and_with_load_only_under_dcc():
     lam = stability_map(seed(), "3dof", "dcc", [parse_axis("lam=0.05:0.40:8")], cache=None)
-    by_lam = speed_grid_of(lam)
+    by_lam = lam.grid()
     assert np.all(np.diff(by_lam) < 0), by_lam
     loads = [parse_axis("axle_load=0:150000:6")]
-    dcc = speed_grid_of(stability_map(seed(), "3dof", "dcc", loads, cache=None))
-    scc = speed_grid_of(stability_map(seed(), "3dof", "scc", loads, cache=None))
+    dcc = stability_map(seed(), "3dof", "dcc", loads, cache=None).grid()
+    scc = stability_map(seed(), "3dof", "scc", loads, cache=None).grid()
     assert np.all(np.diff(dcc) < 0) and dcc[0] - dcc[-1] > 10.0, dcc
     assert scc.max() / scc.min() - 1.0 < 0.03, scc  # SCC: within 3 % over 0-150 kN
 
@@ -132,9 +129,8 @@ def test_nonlinear_points_lie_near_the_linear_ones_for_the_supercritical_seed(me
     """
     result = stability_map(seed(), "2dof", "scc", [parse_axis("axle_load=0,120000")],
                            nonlinear=method, speed_max=60.0, cache=None)
-    for point in result["points"]:
-        linear, nonlinear = point["linear_critical_speed_mps"], \
-            point["nonlinear_critical_speed_mps"]
+    for point in result.points:
+        linear, nonlinear = point.linear_critical_speed, point.nonlinear_critical_speed
         assert nonlinear is not None, point
         bound = 0.01 if method == "continuation" else 1.0
         assert -bound <= linear - nonlinear <= bound if method == "continuation" else \

@@ -107,7 +107,7 @@ def test_two_nodes_started_together_record_to_different_default_bags(tmp_path):
     assert [p.wait(timeout=60) for p in procs] == [0, 0]
     bags = sorted(runs.glob("sim_*"))
     assert len(bags) == 2 and bags[0].name != bags[1].name
-    assert all(info(b)["complete"] for b in bags)
+    assert all(info(b).complete for b in bags)
 
 
 def test_sighup_closes_the_bag_like_sigterm(tmp_path):
@@ -118,7 +118,7 @@ def test_sighup_closes_the_bag_like_sigterm(tmp_path):
     proc.send_signal(signal.SIGHUP)
     assert proc.wait(timeout=60) == 0, (tmp_path / "node.err").read_text()
     data = info(bag)
-    assert data["complete"] and not data["needs_repair"] and data["message_count"] > 100
+    assert data.complete and not data.needs_repair and data.message_count > 100
 
 
 @pytest.mark.parametrize("delay", [0.3, 0.8, 1.5, 3.0])
@@ -138,7 +138,7 @@ def test_a_stop_at_any_instant_of_start_up_leaves_a_complete_bag_or_none(tmp_pat
     assert "Traceback" not in err, err
     if bag.exists():
         assert status == 0, err
-        assert info(bag)["complete"], err
+        assert info(bag).complete, err
         assert "recording closed" in err
     else:
         assert status in (0, -signal.SIGINT, 130), err  # stopped before the package ran

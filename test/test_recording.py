@@ -60,7 +60,7 @@ def test_rosbags_anyreader_decodes_everything(bag):
                 assert len(msg.data) == 8
             if conn.topic == "/running_safety/y_over_q":
                 assert len(msg.data) == 2
-    assert count == info(bag)["message_count"] > 1000
+    assert count == info(bag).message_count > 1000
 
 
 def test_mcap_ros2_support_decodes_everything(bag):
@@ -70,7 +70,7 @@ def test_mcap_ros2_support_decodes_everything(bag):
     files = list(bag.glob("*.mcap"))
     assert len(files) == 1
     n = sum(1 for _ in read_ros2_messages(str(files[0])))
-    assert n == info(bag)["message_count"]
+    assert n == info(bag).message_count
 
 
 def test_metadata_yaml_and_mcap_metadata(bag):
@@ -82,8 +82,8 @@ def test_metadata_yaml_and_mcap_metadata(bag):
     meta = yaml.safe_load((bag / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
     counts = {t["topic_metadata"]["name"]: t["message_count"]
               for t in meta["topics_with_message_count"]}
-    assert counts == {k: v["count"] for k, v in info(bag)["topics"].items()} | {
-        k: 0 for k in counts if k not in info(bag)["topics"]}
+    assert counts == {k: v["count"] for k, v in info(bag).topics.items()} | {
+        k: 0 for k in counts if k not in info(bag).topics}
     assert all(t["topic_metadata"]["type_description_hash"].startswith("RIHS01_")
                for t in meta["topics_with_message_count"])
     conf = read_bag(bag).metadata["hunting_ros"]
@@ -99,9 +99,9 @@ def test_resim_reproduces_the_run(bag):
     run = load_run(bag)
     assert [c[1:] for c in run.commands] == [("axle_load", 120000.0), ("speed", 55.0)]
     result = resimulate(run)
-    assert result["samples"] == len(run.t)
-    assert result["max_abs_y_deviation_m"] == 0.0
-    assert result["max_abs_yaw_deviation_rad"] == 0.0
+    assert result.samples == len(run.t)
+    assert result.max_abs_y_deviation == 0.0
+    assert result.max_abs_yaw_deviation == 0.0
 
 
 def test_a_run_with_resets_re_simulates_exactly(tmp_path):
@@ -131,9 +131,9 @@ def test_a_run_with_resets_re_simulates_exactly(tmp_path):
     run = load_run(path)
     assert [kind for _, kind, _ in run.commands] == ["reset", "speed", "reset"]
     result = resimulate(run)
-    assert result["samples"] == len(run.t)
-    assert result["max_abs_y_deviation_m"] == 0.0
-    assert result["max_abs_yaw_deviation_rad"] == 0.0
+    assert result.samples == len(run.t)
+    assert result.max_abs_y_deviation == 0.0
+    assert result.max_abs_yaw_deviation == 0.0
     # the resets did happen: at the start and right after each one y is back at its initial
     # value (on the track: y + y_t, the recorded alignment at the same instant)
     rec = read_bag(path)
@@ -173,10 +173,10 @@ def test_clean_signals_close_the_file_completely(tmp_path, sig):
     proc.send_signal(sig)
     assert proc.wait(timeout=30) == 0, (tmp_path / "err.txt").read_text()
     data = info(tmp_path / "bag")
-    assert data["complete"] and data["lost"] == []
+    assert data.complete and data.lost == ()
     import yaml
     meta = yaml.safe_load((tmp_path / "bag" / "metadata.yaml").read_text())
-    assert meta["rosbag2_bagfile_information"]["message_count"] == data["message_count"]
+    assert meta["rosbag2_bagfile_information"]["message_count"] == data.message_count
 
 
 def test_sigkill_keeps_all_but_the_last_flush_window(tmp_path):
@@ -196,8 +196,8 @@ def test_sigkill_keeps_all_but_the_last_flush_window(tmp_path):
         last = probe.msgs["wheelset_state"][-1][0].header.stamp
     received_ns = last.sec * 1_000_000_000 + last.nanosec
     data = info(tmp_path / "bag")
-    assert not data["complete"]
-    assert any("not closed" in line for line in data["lost"])
+    assert not data.complete
+    assert any("not closed" in line for line in data.lost)
     run = load_run(tmp_path / "bag")
     received_s = (received_ns - run.origin_ns) * 1e-9
     assert run.t[-1] >= received_s - 10 * FLUSH_INTERVAL, (run.t[-1], received_s)
@@ -232,7 +232,7 @@ def test_disk_full_is_loud_and_keeps_earlier_data(tmp_path):
     assert "RECORDING STOPPED" in err and "Traceback" not in err
     assert status == 0
     data = info(tmp_path / "bag")
-    assert data["message_count"] > 1000 and not data["complete"]
+    assert data.message_count > 1000 and not data.complete
 
 
 # ----- hostile files -----
@@ -260,7 +260,7 @@ def test_truncated_file_is_recovered_with_a_loss_report(bag, tmp_path, capsys):
     status, out = _cli_ok(["info", str(dst), "--json"], capsys)
     result = json.loads(out.out)
     assert status == 0 and not result["complete"]
-    assert 0 < result["message_count"] < info(bag)["message_count"]
+    assert 0 < result["message_count"] < info(bag).message_count
     assert any("truncated" in x or "not closed" in x for x in result["lost"])
     status, _ = _cli_ok(["analyze", str(dst)], capsys)
     assert status == 0
@@ -289,7 +289,7 @@ def test_bit_flips_skip_the_bad_chunk_only(bag, tmp_path, capsys):
     status, out = _cli_ok(["info", str(dst), "--json"], capsys)
     result = json.loads(out.out)
     assert status == 0 and result["lost"]
-    assert 0 < result["message_count"] < info(bag)["message_count"]
+    assert 0 < result["message_count"] < info(bag).message_count
     # reading went on past the damage: the last message is still there
     assert read_bag(dst).messages[-1].log_time == read_bag(bag).messages[-1].log_time
 
@@ -351,7 +351,7 @@ def test_split_by_duration_and_size(tmp_path):
         files = sorted(path.glob("*.mcap"))
         assert len(files) >= min_files, name
         data = info(path)
-        assert data["complete"] and data["lost"] == []
+        assert data.complete and data.lost == ()
         with AnyReader([path]) as reader:
-            assert sum(1 for _ in reader.messages()) == data["message_count"]
-        assert resimulate(load_run(path))["max_abs_y_deviation_m"] == 0.0
+            assert sum(1 for _ in reader.messages()) == data.message_count
+        assert resimulate(load_run(path)).max_abs_y_deviation == 0.0

@@ -40,9 +40,9 @@ def test_amplitude_zero_below_and_linear_growth_above(vh):
     for speed in (vh - 2.0, vh - 1.0):
         for branch in ("small", "large"):
             p = run_point(FLAT, CASE, speed, branch, 20.0)
-            assert p["max_abs_y_m"] == 0.0 and not p["hunting"], (speed, branch, p["steady"])
+            assert p.max_abs_y == 0.0 and not p.hunting, (speed, branch, p.steady)
     speeds = [vh + 2.0, vh + 3.0, vh + 4.0]
-    amps = [run_point(FLAT, CASE, v, "large", 60.0)["max_abs_y_m"] for v in speeds]
+    amps = [run_point(FLAT, CASE, v, "large", 60.0).max_abs_y for v in speeds]
     assert amps[0] < amps[1] < amps[2] < 0.00923
     slope, intercept = np.polyfit(speeds, amps, 1)
     assert -intercept / slope == pytest.approx(vh, abs=0.3)
@@ -73,7 +73,7 @@ def test_three_speeds_kept_apart(two_dof_sweep, vh):
 
 def test_json_has_the_documented_keys(two_dof_sweep):
     """Case and point objects carry every key of the issue's JSON contract."""
-    data = json.loads(json.dumps(two_dof_sweep.as_json()))
+    data = json.loads(json.dumps(two_dof_sweep.to_json()))
     assert CASE_KEYS <= set(data)
     assert data["hopf_type"] in ("subcritical", "supercritical")
     for point in data["points"]:
@@ -108,7 +108,7 @@ def test_dask_run_equals_local_run():
                                   dashboard_address=None) as cluster:
         remote = sweep([CASE], speeds, 6.0, scheduler=cluster.scheduler_address,
                        ramp=False, refine=False)[0]
-    assert remote.as_json() == local.as_json()
+    assert remote.to_json() == local.to_json()
 
 
 @pytest.mark.parametrize("argv", [
@@ -155,10 +155,10 @@ def test_ramp_on_the_shipped_irregular_track_agrees_with_the_perfect_one(vh):
     for kind in ("none", "erri_low"):
         flat = dict(FLAT, track_irregularity=kind, track_scale=0.25)
         found[kind] = run_ramp(flat, case, 55.0, 38.0, vh)
-    assert found["none"]["forced_envelope"] == 0.0
-    assert 0.0 < found["erri_low"]["forced_envelope"] < 0.2 * found["erri_low"]["envelope"][0]
-    assert found["none"]["collapse_speed"] == pytest.approx(45.7, abs=0.5)
-    assert abs(found["erri_low"]["collapse_speed"] - found["none"]["collapse_speed"]) < 1.0
+    assert found["none"].forced_envelope == 0.0
+    assert 0.0 < found["erri_low"].forced_envelope < 0.2 * found["erri_low"].envelope[0]
+    assert found["none"].collapse_speed == pytest.approx(45.7, abs=0.5)
+    assert abs(found["erri_low"].collapse_speed - found["none"].collapse_speed) < 1.0
 
 
 @pytest.mark.parametrize("model,contact", [("2dof", "scc"), ("3dof", "dcc")])

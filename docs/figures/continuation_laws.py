@@ -21,10 +21,12 @@ import sys
 from pathlib import Path
 
 from hunting_ros.analysis.plots import continuation_figure
+from hunting_ros.analysis.results import ContinuationCase
 
 
 def main(model: str, paths: list[str]) -> None:
-    cases = [case for path in paths for case in json.loads(Path(path).read_text())]
+    cases = [ContinuationCase.from_json(case) for path in paths
+             for case in json.loads(Path(path).read_text())]
     out = Path(__file__).with_name(f"continuation_creep_laws_{model}_scc_0kN.png")
     continuation_figure(cases, out, title=f"{model.upper()} SCC, 0 kN, perfect track: "
                         "creep laws")

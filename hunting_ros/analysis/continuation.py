@@ -24,84 +24,21 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field
+from dataclasses import replace
 
 import numpy as np
 
 from ..model.linear import HopfSearch, hopf_speed
 from ..model.params import Config, from_flat, to_flat
 from ..model.periodic import Flow
-from .sweep import _r, run_tasks
+from .results import Branch, ContinuationCase, CyclePoint, SpecialPoint
+from .tasks import run_tasks
 
 START_AMPLITUDE = 1e-4  # [m] of y on the first cycle beside the Hopf point
 FD_STEP = 1e-6  # forward-difference step in scaled units
 STEP_TOL = 1e-8  # Newton converged: the step below this and the residual below RESIDUAL_TOL
 RESIDUAL_TOL = 1e-6  # (scaled units: about 1 nm)
 LOCATE_TOL = 0.002  # [m/s] special points located to this
-
-
-@dataclass
-class CyclePoint:
-    """One periodic orbit of a branch."""
-
-    speed: float  # [m/s]
-    period: float  # [s]
-    state: np.ndarray  # reduced state at the section (y_dot = 0)
-    multipliers: np.ndarray  # non-trivial Floquet multipliers (complex)
-    trivial: complex  # the one along the flow, ideally 1
-    amplitude_y: float  # max |y| over the orbit [m]
-    amplitude_yaw: float  # max |psi| over the orbit [rad]
-    flange: bool  # max |y| > delta
-    tangent: np.ndarray = field(repr=False, default=None)
-
-    @property
-    def stable(self) -> bool:
-        """All non-trivial multipliers inside the unit circle."""
-        return bool(np.all(np.abs(self.multipliers) < 1.0))
-
-    def as_json(self) -> dict:
-        """JSON object of a point (units in the keys)."""
-        return {"speed_mps": self.speed, "period_s": self.period,
-                "frequency_hz": 1.0 / self.period, "amplitude_y_m": self.amplitude_y,
-                "amplitude_yaw_rad": self.amplitude_yaw,
-                "multipliers": [[float(m.real), float(m.imag)] for m in self.multipliers],
-                "trivial_multiplier": [float(self.trivial.real), float(self.trivial.imag)],
-                "stable": self.stable, "flange_contact": self.flange}
-
-
-@dataclass(frozen=True)
-class SpecialPoint:
-    """A bifurcation (or the flange onset) located on a branch."""
-
-    kind: str  # hopf, fold, period_doubling, torus, flange_onset
-    speed: float  # [m/s]
-    period: float  # [s]
-    amplitude_y: float  # [m]
-    beside_stable: bool = True  # a stable cycle on one side of it (or both)
-
-    def as_json(self) -> dict:
-        """JSON object."""
-        return {"kind": self.kind, "speed_mps": round(self.speed, 4), "period_s": self.period,
-                "amplitude_y_m": self.amplitude_y, "beside_stable": self.beside_stable}
-
-
-@dataclass
-class Branch:
-    """A followed branch of limit cycles."""
-
-    label: str
-    period_multiple: int  # 1: from the Hopf point; 2: born at a period doubling
-    points: list[CyclePoint]
-    specials: list[SpecialPoint]
-    success: bool
-    message: str
-
-    def as_json(self) -> dict:
-        """JSON object of the branch."""
-        return {"label": self.label, "period_multiple": self.period_multiple,
-                "success": self.success, "message": self.message,
-                "special_points": [s.as_json() for s in self.specials],
-                "points": [p.as_json() for p in self.points]}
 
 
 class Continuation:
@@ -180,9 +117,10 @@ class Continuation:
         k = int(np.argmin(np.abs(values - 1.0)))
         orbit = self.flow.orbit(u, period, speed)
         amp_y = float(np.abs(orbit[:, self.flow.y]).max())
-        return CyclePoint(speed, period, u, np.delete(values, k), values[k],
-                          amp_y, float(np.abs(orbit[:, self.flow.yaw]).max()),
-                          amp_y > self.flow.delta, tangent)
+        return CyclePoint(speed, period, 1.0 / period, amp_y,
+                          float(np.abs(orbit[:, self.flow.yaw]).max()),
+                          np.delete(values, k), complex(values[k]),
+                          flange=bool(amp_y > self.flow.delta), state=u, tangent=tangent)
 
     # ----- starting -----
     def start_at_hopf(self, hopf: float) -> tuple[CyclePoint, SpecialPoint] | None:
@@ -255,7 +193,7 @@ class Continuation:
                 break
         else:
             message = "point budget used"
-        return Branch(label, multiple, points, specials, True, message)
+        return Branch(label, multiple, True, message, tuple(specials), tuple(points))
 
     def _pack(self, point: CyclePoint) -> np.ndarray:
         return np.concatenate([point.state, [point.period, point.speed]]) / self.scale
@@ -350,34 +288,36 @@ def continue_case(config: Config, speed_min: float, speed_max: float,
     """
     found = found or hopf_speed(config, own_law=True)  # the followed model's own Hopf point
     if found.speed is None:  # a result (no hunting in the scan), not a failure
-        return [Branch("period 1", 1, [], [], True, f"no Hopf point: {found.message}")]
+        return [Branch("period 1", 1, True, f"no Hopf point: {found.message}", (), ())]
     if found.speed > speed_max:
-        return [Branch("period 1", 1, [], [], True, f"the Hopf point ({found.speed:.2f} m/s) "
-                       f"is above the speed range's end ({speed_max:g} m/s)")]
+        return [Branch("period 1", 1, True, f"the Hopf point ({found.speed:.2f} m/s) is "
+                       f"above the speed range's end ({speed_max:g} m/s)", (), ())]
     # the branch is followed from the Hopf point even if it lies below the range
     cont = Continuation(config, min(speed_min, found.speed - 1.0), speed_max,
                         step_max=step_max, progress=progress)
     started = cont.start_at_hopf(found.speed)
     if started is None:
-        return [Branch("period 1", 1, [], [], False, "no first cycle converged beside the "
-                       f"Hopf point at {found.speed:.2f} m/s")]
+        return [Branch("period 1", 1, False, "no first cycle converged beside the Hopf "
+                       f"point at {found.speed:.2f} m/s", (), ())]
     first, hopf = started
     main = cont.follow(first, "period 1")
-    main.specials.insert(0, hopf)
-    branches = [main]
+    main = replace(main, specials=(hopf, *main.specials))
+    branches = []
     if period_two:
         for special in [s for s in main.specials if s.kind == "period_doubling"]:
             near = min(main.points, key=lambda p: abs(p.speed - special.speed))
             start = cont.period_two_start(near)
             if start is None:
-                main.message += f"; no period-2 branch found at {special.speed:.2f} m/s"
+                main = replace(main, message=main.message + "; no period-2 branch found at "
+                               f"{special.speed:.2f} m/s")
                 continue
             branches.append(cont.follow(start, f"period 2 from {special.speed:.2f} m/s", 2))
-    return branches
+    return [main, *branches]
 
 
 def summarise(branches: Sequence[Branch]) -> dict:
-    """The speeds a user asks for first, from the followed branches (JSON keys).
+    """The speeds a user asks for first, from the followed branches (ContinuationCase's
+    fields).
 
     The nonlinear critical speed is the lowest speed at which a stable cycle was found:
     the Hopf speed when the branch leaves it stable towards higher speeds
@@ -397,25 +337,26 @@ def summarise(branches: Sequence[Branch]) -> dict:
     if hopf_type == "supercritical":
         candidates.append(hopf.speed)
 
-    def speeds(kind: str) -> list[float]:
-        return [round(s.speed, 4) for b in branches for s in b.specials if s.kind == kind]
+    def speeds(kind: str) -> tuple[float, ...]:
+        return tuple(round(s.speed, 4) for b in branches for s in b.specials
+                     if s.kind == kind)
     flange = speeds("flange_onset")
     return {
-        "hopf_speed_mps": None if hopf is None else round(hopf.speed, 4),
+        "hopf_speed": None if hopf is None else round(hopf.speed, 4),
         "hopf_type": hopf_type,
-        "nonlinear_critical_speed_mps": round(min(candidates), 4) if candidates else None,
-        "flange_onset_speed_mps": flange[0] if flange else None,
-        "fold_speeds_mps": speeds("fold"),
-        "period_doubling_speeds_mps": speeds("period_doubling"),
-        "torus_speeds_mps": speeds("torus"),
+        "nonlinear_critical_speed": round(min(candidates), 4) if candidates else None,
+        "flange_onset_speed": flange[0] if flange else None,
+        "fold_speeds": speeds("fold"),
+        "period_doubling_speeds": speeds("period_doubling"),
+        "torus_speeds": speeds("torus"),
     }
 
 
 def run_continuation(flat: dict, model: str, contact: str, axle_load: float,
                      speed_min: float, speed_max: float, period_two: bool = True,
-                     progress: Callable[[float], None] | None = None) -> dict:
-    """One case as plain data (for local processes or Dask, like the sweep's points):
-    the JSON object of ``hunting continuation``, on the seed's perfect track.
+                     progress: Callable[[float], None] | None = None) -> ContinuationCase:
+    """One case on plain arguments (for local processes or Dask, like the sweep's
+    points), on the seed's perfect track.
     """
     config = from_flat({**flat, "model": model, "contact": contact, "axle_load": axle_load,
                         "track_irregularity": "none"})
@@ -424,20 +365,17 @@ def run_continuation(flat: dict, model: str, contact: str, axle_load: float,
     linear = own if config.creep.creep_law == "linear" else hopf_speed(config)
     branches = continue_case(config, speed_min, speed_max, period_two, progress=progress,
                              found=own)
-    return {"model": model, "contact": contact, "axle_load_n": axle_load,
-            "creep_law": config.creep.creep_law,
-            "friction_coefficient": config.creep.friction_coefficient,
-            "speed_min_mps": speed_min, "speed_max_mps": speed_max,
-            "time_step_s": config.operating.time_step,
-            "linear_critical_speed_mps": _r(linear.speed),
-            **summarise(branches),
-            "branches": [b.as_json() for b in branches]}
+    return ContinuationCase(model, contact, axle_load, config.creep.creep_law,
+                            config.creep.friction_coefficient, speed_min, speed_max,
+                            config.operating.time_step, linear.speed, **summarise(branches),
+                            branches=tuple(branches))
 
 
 def continuation_cases(cases: Sequence[tuple[str, str, float]], config: Config,
                        speed_min: float, speed_max: float, jobs: int = 1,
                        scheduler: str | None = None, period_two: bool = True,
-                       progress: Callable[[float, float], None] | None = None) -> list[dict]:
+                       progress: Callable[[float, float], None] | None = None
+                       ) -> list[ContinuationCase]:
     """Every (model, contact, axle load) case, serially (``progress(advance, total)`` called
     with the speed advanced along each branch, total the speed range times the cases), on
     ``jobs`` processes or on a Dask scheduler (one range's worth as each case ends);

@@ -15,10 +15,9 @@ from __future__ import annotations
 
 import hashlib
 import json
-import math
 import os
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -27,23 +26,12 @@ from ..model.linear import hopf_speed
 from ..model.params import Config, ParameterError, check, from_flat, to_flat
 from ..model.schema import BY_NAME
 from .continuation import run_continuation
-from .sweep import Case, _r, run_ramp, run_tasks
+from .results import Axis, Case, MapPoint, StabilityMap
+from .sweep import run_ramp
+from .tasks import run_tasks
 
 NONLINEAR = ("none", "ramp", "continuation")
 MAX_POINTS = 100_000  # a grid beyond this is surely a typo
-NOMINAL_KEY = "nominal"
-
-
-@dataclass(frozen=True)
-class Axis:
-    """One varied parameter and its values."""
-
-    name: str
-    values: tuple[float, ...]
-
-    def as_json(self) -> dict:
-        """JSON object (unit from the schema)."""
-        return {"name": self.name, "unit": BY_NAME[self.name].unit, "values": list(self.values)}
 
 
 def parse_axis(text: str) -> Axis:
@@ -84,38 +72,31 @@ def parse_axis(text: str) -> Axis:
             values.append(check(name, value))
         except ParameterError as exc:
             raise ParameterError(f"--vary {name}: {exc}") from None
-    return Axis(name, tuple(values))
+    return Axis(name, entry.unit, tuple(values))
 
 
 def map_point(flat: dict, model: str, contact: str, values: dict, nonlinear: str,
-              speed_min: float, speed_max: float) -> dict:
-    """One grid point as plain data (for local processes or Dask)."""
+              speed_min: float, speed_max: float) -> MapPoint:
+    """One grid point on plain arguments (for local processes or Dask)."""
     config = from_flat({**flat, "model": model, "contact": contact,
                         "track_irregularity": "none", **values})
     linear = hopf_speed(config)  # what critical-speed reports (its result minus f_ij)
-    point = {"values": values,
-             "linear_critical_speed_mps": _r(linear.speed),
-             "hunting_frequency_hz": _r(linear.frequency),
-             "message": linear.message}
+    point = MapPoint(values, linear.speed, linear.frequency, linear.message, nonlinear)
     if nonlinear == "none":
         return point
-    point["nonlinear_critical_speed_mps"] = None
     if linear.speed is None or linear.speed > speed_max:
-        point["message"] = (f"no nonlinear critical speed: linear {linear.message}"
-                            if linear.speed is None else "linear critical speed above "
-                            f"--speed-max {speed_max:g}")
-        return point
+        return replace(point, message=(
+            f"no nonlinear critical speed: linear {linear.message}" if linear.speed is None
+            else f"linear critical speed above --speed-max {speed_max:g}"))
     here = to_flat(config)
     if nonlinear == "ramp":
         ramp = run_ramp(here, Case(model, contact, config.operating.axle_load), speed_max,
                         speed_min, linear.speed)
-        point["nonlinear_critical_speed_mps"] = _r(ramp["collapse_speed"])
-    else:
-        case = run_continuation(here, model, contact, config.operating.axle_load, speed_min,
-                                speed_max, period_two=False)
-        point["nonlinear_critical_speed_mps"] = case["nonlinear_critical_speed_mps"]
-        point["hopf_type"] = case["hopf_type"]
-    return point
+        return replace(point, nonlinear_critical_speed=ramp.collapse_speed)
+    case = run_continuation(here, model, contact, config.operating.axle_load, speed_min,
+                            speed_max, period_two=False)
+    return replace(point, nonlinear_critical_speed=case.nonlinear_critical_speed,
+                   hopf_type=case.hopf_type)
 
 
 def grid(axes: Sequence[Axis]) -> list[dict]:
@@ -132,7 +113,7 @@ def request_key(flat: dict, model: str, contact: str, axes: Sequence[Axis], nonl
     from .. import __version__
 
     text = json.dumps({"flat": flat, "model": model, "contact": contact,
-                       "axes": [a.as_json() for a in axes], "nonlinear": nonlinear,
+                       "axes": [a.to_json() for a in axes], "nonlinear": nonlinear,
                        "speed_min": speed_min, "speed_max": speed_max,
                        "version": __version__}, sort_keys=True, default=str)
     return hashlib.sha256(text.encode()).hexdigest()[:16]
@@ -156,7 +137,7 @@ class PointCache:
 
     def __init__(self, path: Path | None, key: str) -> None:
         self.path, self.key = path, key
-        self.points: dict[str, dict] = {}
+        self.points: dict[str, MapPoint] = {}
         self._handle = None
         if path is None:
             return
@@ -167,7 +148,11 @@ class PointCache:
                 for line in lines[1:]:
                     point = _json_or_none(line)
                     if isinstance(point, dict) and isinstance(point.get("values"), dict):
-                        self.points[_point_id(point["values"])] = point
+                        try:
+                            kept = MapPoint.from_json(point)
+                        except ValueError:  # a line of another shape: not a finished point
+                            continue
+                        self.points[_point_id(kept.values)] = kept
             else:  # another request's cache, or damaged: keep it aside, start anew
                 path.replace(path.with_name(path.name + ".old"))
         path.parent.mkdir(parents=True, exist_ok=True)
@@ -183,11 +168,11 @@ class PointCache:
         self._handle.flush()
         os.fsync(self._handle.fileno())
 
-    def add(self, point: dict) -> None:
+    def add(self, point: MapPoint) -> None:
         """Keep a finished point."""
-        self.points[_point_id(point["values"])] = point
+        self.points[_point_id(point.values)] = point
         if self._handle is not None:
-            self._write(point)
+            self._write(point.to_json())
 
     def close(self) -> None:
         """Close the file (the points stay for a later run of the same request)."""
@@ -207,9 +192,9 @@ def stability_map(config: Config, model: str, contact: str, axes: Sequence[Axis]
                   nonlinear: str = "none", speed_min: float = 10.0, speed_max: float = 150.0,
                   jobs: int = 1, scheduler: str | None = None,
                   cache: Path | None | str = "default",
-                  progress: Callable[[int, int], None] | None = None) -> dict:
-    """The map as a JSON object: the axes, every point (the first axis slowest) and the
-    nominal point (the configuration without the grid's values).
+                  progress: Callable[[int, int], None] | None = None) -> StabilityMap:
+    """The map: the axes, every point (the first axis slowest) and the nominal point (the
+    configuration without the grid's values).
 
     :param cache: a path, ``"default"`` (:func:`default_cache`) or None (no cache)
     """
@@ -244,17 +229,6 @@ def stability_map(config: Config, model: str, contact: str, axes: Sequence[Axis]
         nominal = store.points[_point_id({})]
     finally:
         store.close()
-    nominal_values = {a.name: flat[a.name] for a in axes}
-    return {"model": model, "contact": contact, "nonlinear_method": nonlinear,
-            "speed_min_mps": speed_min, "speed_max_mps": speed_max,
-            "axes": [a.as_json() for a in axes],
-            "nominal": {**nominal, "values": nominal_values},
-            "points": points, "cache": None if path is None else str(path),
-            "request": key}
-
-
-def speed_grid_of(result: dict, key: str = "linear_critical_speed_mps") -> np.ndarray:
-    """The map's ``key`` as an array over the axes (NaN where there is none)."""
-    shape = [len(a["values"]) for a in result["axes"]]
-    values = [math.nan if p.get(key) is None else p[key] for p in result["points"]]
-    return np.array(values, dtype=float).reshape(shape)
+    nominal = replace(nominal, values={a.name: flat[a.name] for a in axes})
+    return StabilityMap(model, contact, nonlinear, speed_min, speed_max, tuple(axes), nominal,
+                        tuple(points), None if path is None else str(path), key)

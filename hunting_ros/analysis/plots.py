@@ -15,15 +15,22 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-from .sweep import CaseResult  # noqa: E402
+from .results import (  # noqa: E402
+    CaseResult,
+    ContinuationCase,
+    CyclePoint,
+    Portrait,
+    RampAnalysis,
+    StabilityMap,
+    SweepPoint,
+)
 
 _COLOURS = ["tab:blue", "tab:red", "tab:green", "tab:purple", "tab:orange", "tab:brown",
             "tab:pink", "tab:gray", "tab:olive", "tab:cyan"]
 
 
-def _points(res: CaseResult, branch: str) -> list[dict]:
-    return sorted((p for p in res.points + res.refined if p["branch"] == branch
-                   and p["max_abs_y_m"] is not None), key=lambda p: p["speed_mps"])
+def _points(res: CaseResult, branch: str) -> list[SweepPoint]:
+    return [p for p in res.all_points(branch) if p.max_abs_y is not None]
 
 
 def bifurcation_figure(results: Sequence[CaseResult], path: str | Path, title: str = "",
@@ -38,23 +45,22 @@ def bifurcation_figure(results: Sequence[CaseResult], path: str | Path, title: s
     for colour, res in zip(_COLOURS * 3, results):
         for branch, face in (("small", colour), ("large", "none")):
             pts = _points(res, branch)
-            speeds = [p["speed_mps"] for p in pts]
-            amp.plot(speeds, [1000 * p["max_abs_y_m"] for p in pts], "-" if branch == "small"
+            speeds = [p.speed for p in pts]
+            amp.plot(speeds, [1000 * p.max_abs_y for p in pts], "-" if branch == "small"
                      else "--", color=colour, lw=1.0, alpha=0.6)
-            done = [p for p in pts if p["steady"] not in ("growing", "decaying")]
-            open_ = [p for p in pts if p["steady"] in ("growing", "decaying")]
-            amp.scatter([p["speed_mps"] for p in done], [1000 * p["max_abs_y_m"] for p in done],
+            done = [p for p in pts if p.steady not in ("growing", "decaying")]
+            open_ = [p for p in pts if p.steady in ("growing", "decaying")]
+            amp.scatter([p.speed for p in done], [1000 * p.max_abs_y for p in done],
                         s=18, facecolors=face, edgecolors=colour,
                         label=f"{res.case.label}" if branch == "small" else None)
-            amp.scatter([p["speed_mps"] for p in open_],
-                        [1000 * p["max_abs_y_m"] for p in open_], s=22, marker="x",
-                        color=colour, linewidths=0.8)
-            peak_v = [p["speed_mps"] for p in pts for _ in p["y_peaks_m"]]
-            peak_y = [1000 * y for p in pts for y in p["y_peaks_m"]]
+            amp.scatter([p.speed for p in open_], [1000 * p.max_abs_y for p in open_], s=22,
+                        marker="x", color=colour, linewidths=0.8)
+            peak_v = [p.speed for p in pts for _ in p.y_peaks]
+            peak_y = [1000 * y for p in pts for y in p.y_peaks]
             amp.scatter(peak_v, peak_y, s=3, color=colour, alpha=0.5)
             if freq is not None:
-                fpts = [p for p in pts if p["frequency_hz"] and p["hunting"]]
-                freq.scatter([p["speed_mps"] for p in fpts], [p["frequency_hz"] for p in fpts],
+                fpts = [p for p in pts if p.frequency and p.hunting]
+                freq.scatter([p.speed for p in fpts], [p.frequency for p in fpts],
                              s=14, facecolors=face, edgecolors=colour)
         if res.linear_critical_speed:
             for ax in axes[:, 0]:
@@ -80,22 +86,22 @@ def bifurcation_figure(results: Sequence[CaseResult], path: str | Path, title: s
     return path
 
 
-def phase_portrait_figure(portraits: Sequence[tuple[str, dict]], path: str | Path,
+def phase_portrait_figure(portraits: Sequence[tuple[str, Portrait]], path: str | Path,
                           title: str = "") -> Path:
     """y-y_dot and psi-psi_dot for each (label, run_portrait result), side by side."""
     fig, axes = plt.subplots(2, len(portraits), figsize=(3.6 * len(portraits), 6.4),
                              squeeze=False)
     for col, (label, run) in enumerate(portraits):
-        run = {k: (v[::5] if hasattr(v, "__len__") else v) for k, v in run.items()}  # 10 ms
+        every = slice(None, None, 5)  # 10 ms
         ax = axes[0, col]
-        ax.plot(1000 * run["y"], run["vy"], lw=0.5)
-        ax.axvline(1000 * run["delta"], color="k", ls="--", lw=0.6)
-        ax.axvline(-1000 * run["delta"], color="k", ls="--", lw=0.6)
+        ax.plot(1000 * run.y[every], run.vy[every], lw=0.5)
+        ax.axvline(1000 * run.delta, color="k", ls="--", lw=0.6)
+        ax.axvline(-1000 * run.delta, color="k", ls="--", lw=0.6)
         ax.set_title(label, fontsize=9)
         ax.set_xlabel("y [mm]")
         ax.set_ylabel("y_dot [m/s]")
         ax = axes[1, col]
-        ax.plot(1000 * run["yaw"], run["vyaw"], lw=0.5, color="tab:red")
+        ax.plot(1000 * run.yaw[every], run.vyaw[every], lw=0.5, color="tab:red")
         ax.set_xlabel("psi [mrad]")
         ax.set_ylabel("psi_dot [rad/s]")
     fig.suptitle(title, fontsize=11)
@@ -111,11 +117,11 @@ _SPECIAL_MARKERS = {"hopf": ("o", "Hopf"), "fold": ("s", "fold"),
                     "flange_onset": ("v", "flange onset")}
 
 
-def _runs(points: list[dict]) -> list[list[dict]]:
+def _runs(points: Sequence[CyclePoint]) -> list[list[CyclePoint]]:
     """Consecutive points of equal stability, each run sharing its end point with the next."""
-    runs: list[list[dict]] = []
+    runs: list[list[CyclePoint]] = []
     for p in points:
-        if runs and runs[-1][-1]["stable"] == p["stable"]:
+        if runs and runs[-1][-1].stable == p.stable:
             runs[-1].append(p)
         else:
             if runs:
@@ -124,60 +130,56 @@ def _runs(points: list[dict]) -> list[list[dict]]:
     return runs
 
 
-def continuation_figure(cases: Sequence[dict], path: str | Path, title: str = "",
+def continuation_figure(cases: Sequence[ContinuationCase], path: str | Path, title: str = "",
                         delta: float | None = 0.00923,
                         sweeps: Sequence[CaseResult] = ()) -> Path:
-    """Limit-cycle branches of ``hunting continuation`` (its JSON case objects): amplitude
-    max |y|, hunting frequency and the largest non-trivial Floquet multiplier against
-    speed, one colour per case; stable cycles solid, unstable dashed, the equilibrium
-    (y = 0) solid up to the Hopf point and dashed beyond; special points marked; the
-    brute-force sweep's points (``sweeps``, matched by case) overlaid as small markers.
+    """Limit-cycle branches of ``hunting continuation``: amplitude max |y|, hunting
+    frequency and the largest non-trivial Floquet multiplier against speed, one colour per
+    case; stable cycles solid, unstable dashed, the equilibrium (y = 0) solid up to the
+    Hopf point and dashed beyond; special points marked; the brute-force sweep's points
+    (``sweeps``, matched by case) overlaid as small markers.
     """
     fig, axes = plt.subplots(3, 1, figsize=(8, 10), sharex=True,
                              gridspec_kw={"height_ratios": [3, 1.4, 1.4]})
     amp, freq, mult = axes
-    speeds_all = [c["speed_min_mps"] for c in cases] + [c["speed_max_mps"] for c in cases]
-    by_case = {(r.case.model, r.case.contact, r.case.axle_load): r for r in sweeps}
+    speeds_all = [c.speed_min for c in cases] + [c.speed_max for c in cases]
+    by_case = {r.case: r for r in sweeps}
     kinds_seen: set[str] = set()
-    mixed_laws = len({c.get("creep_law", "linear") for c in cases}) > 1
+    mixed_laws = len({c.creep_law for c in cases}) > 1
     for colour, case in zip(_COLOURS * 3, cases):
-        label = f"{case['model']} {case['contact']} {case['axle_load_n'] / 1000:g} kN"
-        if case.get("creep_law", "linear") != "linear":
-            label += f", {case['creep_law']} mu {case['friction_coefficient']:g}"
+        label = case.label
+        if case.creep_law != "linear":
+            label += f", {case.creep_law} mu {case.friction_coefficient:g}"
         elif mixed_laws:
             label += ", linear creep (seed)"
-        hopf = case["hopf_speed_mps"]
+        hopf = case.hopf_speed
         if hopf is not None:
             amp.plot([min(speeds_all), hopf], [0, 0], "-", color=colour, lw=1.5)
             amp.plot([hopf, max(speeds_all)], [0, 0], "--", color=colour, lw=1.0)
         else:  # stable equilibrium over the whole range: say so in the legend
             amp.plot([min(speeds_all), max(speeds_all)], [0, 0], "-", color=colour, lw=1.5,
                      label=f"{label}: no Hopf point in range")
-        for b, branch in enumerate(case["branches"]):
-            pts = [p for p in branch["points"]
-                   if case["speed_min_mps"] <= p["speed_mps"] <= case["speed_max_mps"]]
+        for b, branch in enumerate(case.branches):
+            pts = [p for p in branch.points if case.speed_min <= p.speed <= case.speed_max]
             for k, run in enumerate(_runs(pts)):
-                style = "-" if run[0]["stable"] else "--"
-                v = [p["speed_mps"] for p in run]
-                amp.plot(v, [1000 * p["amplitude_y_m"] for p in run], style, color=colour,
+                style = "-" if run[0].stable else "--"
+                v = [p.speed for p in run]
+                amp.plot(v, [1000 * p.amplitude_y for p in run], style, color=colour,
                          lw=1.6 if b == 0 else 1.0,
                          label=label if b == 0 and k == 0 else None)
-                freq.plot(v, [p["frequency_hz"] for p in run], style, color=colour, lw=1.2)
-                mult.plot(v, [max((m[0] ** 2 + m[1] ** 2) ** 0.5 for m in p["multipliers"])
-                              for p in run], style, color=colour, lw=1.2)
-            for s in branch["special_points"]:
-                marker, _ = _SPECIAL_MARKERS[s["kind"]]
-                kinds_seen.add(s["kind"])
-                amp.scatter([s["speed_mps"]], [1000 * s["amplitude_y_m"]], marker=marker,
-                            s=46, facecolors="white", edgecolors=colour, linewidths=1.4,
-                            zorder=5)
-        res = by_case.get((case["model"], case["contact"], case["axle_load_n"]))
+                freq.plot(v, [p.frequency for p in run], style, color=colour, lw=1.2)
+                mult.plot(v, [p.largest_multiplier for p in run], style, color=colour, lw=1.2)
+            for s in branch.specials:
+                marker, _ = _SPECIAL_MARKERS[s.kind]
+                kinds_seen.add(s.kind)
+                amp.scatter([s.speed], [1000 * s.amplitude_y], marker=marker, s=46,
+                            facecolors="white", edgecolors=colour, linewidths=1.4, zorder=5)
+        res = by_case.get(case.case)
         if res is not None:
             for branch, face in (("small", colour), ("large", "none")):
                 pts = _points(res, branch)
-                amp.scatter([p["speed_mps"] for p in pts],
-                            [1000 * p["max_abs_y_m"] for p in pts], s=12, marker=".",
-                            facecolors=face, edgecolors=colour, alpha=0.7)
+                amp.scatter([p.speed for p in pts], [1000 * p.max_abs_y for p in pts], s=12,
+                            marker=".", facecolors=face, edgecolors=colour, alpha=0.7)
     for kind in _SPECIAL_MARKERS:
         if kind in kinds_seen:
             marker, name = _SPECIAL_MARKERS[kind]
@@ -206,61 +208,126 @@ def continuation_figure(cases: Sequence[dict], path: str | Path, title: str = ""
     return path
 
 
-def map_figure(result: dict, path: str | Path, title: str = "") -> Path:
+def map_figure(result: StabilityMap, path: str | Path, title: str = "") -> Path:
     """A ``hunting map`` result: for one parameter the critical speeds against it; for two
     a heat map with contour lines of each critical speed (linear, and nonlinear when
     computed), the nominal point (the configuration without the grid) marked.
     """
     import numpy as np
 
-    from .maps import speed_grid_of
-
-    axes_ = result["axes"]
-    keys = ["linear_critical_speed_mps"]
-    if result["nonlinear_method"] != "none":
-        keys.append("nonlinear_critical_speed_mps")
-    names = {"linear_critical_speed_mps": "linear (Hopf) critical speed",
-             "nonlinear_critical_speed_mps": f"nonlinear critical speed "
-                                             f"({result['nonlinear_method']})"}
-    nominal = result["nominal"]
+    axes_ = result.axes
+    kinds = ["linear"] + (["nonlinear"] if result.nonlinear_method != "none" else [])
+    names = {"linear": "linear (Hopf) critical speed",
+             "nonlinear": f"nonlinear critical speed ({result.nonlinear_method})"}
+    nominal = result.nominal
+    nominal_speed = {"linear": nominal.linear_critical_speed,
+                     "nonlinear": nominal.nonlinear_critical_speed}
 
     def label(axis):
-        return f"{axis['name']} [{axis['unit']}]" if axis["unit"] not in ("", "-") \
-            else axis["name"]
+        return f"{axis.name} [{axis.unit}]" if axis.unit not in ("", "-") else axis.name
     if len(axes_) == 1:
         fig, ax = plt.subplots(figsize=(7.5, 4.5))
-        x = axes_[0]["values"]
-        for key, style in zip(keys, ("o-", "s--")):
-            ax.plot(x, speed_grid_of(result, key), style, ms=4, label=names[key])
-            if nominal.get(key) is not None:
-                ax.plot([nominal["values"][axes_[0]["name"]]], [nominal[key]], "k*", ms=12)
+        x = axes_[0].values
+        for kind, style in zip(kinds, ("o-", "s--")):
+            ax.plot(x, result.grid(kind), style, ms=4, label=names[kind])
+            if nominal_speed[kind] is not None:
+                ax.plot([nominal.values[axes_[0].name]], [nominal_speed[kind]], "k*", ms=12)
         ax.plot([], [], "k*", ms=10, label="nominal (config without the grid)")
         ax.set_xlabel(label(axes_[0]))
         ax.set_ylabel("critical speed [m/s]")
         ax.grid(alpha=0.3)
         ax.legend(fontsize=8)
     else:
-        fig, panels = plt.subplots(1, len(keys), figsize=(6.8 * len(keys), 5.2),
+        fig, panels = plt.subplots(1, len(kinds), figsize=(6.8 * len(kinds), 5.2),
                                    squeeze=False)
-        x, y = np.array(axes_[1]["values"]), np.array(axes_[0]["values"])
-        for ax, key in zip(panels[0], keys):
-            z = speed_grid_of(result, key)
+        x, y = np.array(axes_[1].values), np.array(axes_[0].values)
+        for ax, kind in zip(panels[0], kinds):
+            z = result.grid(kind)
             mesh = ax.pcolormesh(x, y, z, shading="nearest", cmap="viridis")
             if np.isfinite(z).sum() > 3 and len(x) > 1 and len(y) > 1:
                 lines = ax.contour(x, y, z, colors="w", linewidths=0.7)
                 ax.clabel(lines, fmt="%.0f", fontsize=7)
-            fig.colorbar(mesh, ax=ax, label=f"{names[key]} [m/s]")
-            nx, ny = nominal["values"][axes_[1]["name"]], nominal["values"][axes_[0]["name"]]
+            fig.colorbar(mesh, ax=ax, label=f"{names[kind]} [m/s]")
+            nx, ny = nominal.values[axes_[1].name], nominal.values[axes_[0].name]
             ax.plot([nx], [ny], "r*", ms=14, mec="k", label="nominal")
             ax.set_xlabel(label(axes_[1]))
             ax.set_ylabel(label(axes_[0]))
-            ax.set_title(names[key], fontsize=9)
+            ax.set_title(names[kind], fontsize=9)
             ax.legend(fontsize=8, loc="upper right")
         fig.text(0.01, 0.01, "white: no critical speed in the search range", fontsize=7)
-    fig.suptitle((title + "\n" if title else "") + f"{result['model']} {result['contact']}, "
+    fig.suptitle((title + "\n" if title else "") + f"{result.model} {result.contact}, "
                  "seed's perfect track", fontsize=10)
     fig.tight_layout()
     path = Path(path)
     fig.savefig(path, dpi=110)
     plt.close(fig)
     return path
+
+
+def ramp_figure(results: Sequence[RampAnalysis], t, y, vy, path, track: str = "",
+                delta: float | None = None, onset_amplitude: float = 5e-4) -> None:
+    """The bifurcation diagram of a ramp recording and its running-safety quantities.
+
+    Top: amplitude and frequency against speed, one colour per axle load (dots up, crosses
+    down), the flange clearance and each load's linear critical speed marked; the phase
+    portrait of the whole run. Bottom: Y/Q, |sum Y| and the instability r.m.s. (window
+    maxima) against speed with each load's limit.
+
+    :param track: the track irregularity, for the title
+    :param onset_amplitude: envelope below which no frequency is drawn [m]
+    """
+    fig, axes = plt.subplots(2, 3, figsize=(16, 8.5))
+    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    for colour, res in zip(colours, results):
+        kn = f"{res.axle_load / 1000:g} kN"
+        for branch, marker in (("up", "."), ("down", "x"), ("hold", "+")):
+            pts = [p for p in res.points if p.branch == branch]
+            if not pts:
+                continue
+            speeds = [p.speed for p in pts]
+            axes[0, 0].plot(speeds, [1000 * p.max_abs_y for p in pts], marker,
+                            color=colour, ms=3, label=f"{kn}, {branch}")
+            fp = [p for p in pts if p.frequency and p.max_abs_y > onset_amplitude]
+            axes[0, 1].plot([p.speed for p in fp], [p.frequency for p in fp],
+                            marker, color=colour, ms=3)
+            for ax, attr, scale in ((axes[1, 0], "y_over_q_max", 1.0),
+                                    (axes[1, 1], "track_shift_force_max", 1e-3),
+                                    (axes[1, 2], "instability_rms_max", 1e-3)):
+                vals = [(p.speed, getattr(p, attr) * scale) for p in pts
+                        if getattr(p, attr) is not None]
+                if vals:
+                    ax.plot(*zip(*vals), marker, color=colour, ms=3)
+        if res.linear_critical_speed:
+            for ax in axes.flat[[0, 1, 3, 4, 5]]:
+                ax.axvline(res.linear_critical_speed, color=colour, ls="--", lw=0.8)
+        if res.nonlinear_critical_speed:
+            axes[0, 0].axvline(res.nonlinear_critical_speed, color=colour, ls=":", lw=1.2)
+        if res.limits is not None:
+            lim = res.limits
+            for ax, value in ((axes[1, 0], lim.y_over_q),
+                              (axes[1, 1], 1e-3 * lim.track_shift_force),
+                              (axes[1, 2], 1e-3 * lim.instability)):
+                ax.axhline(value, color=colour, ls="-.", lw=0.8)
+    if delta:
+        axes[0, 0].axhline(1000 * delta, color="k", ls="-", lw=0.6)
+        axes[0, 0].text(axes[0, 0].get_xlim()[0], 1000 * delta, " flange clearance",
+                        va="bottom", fontsize=7)
+    labels = [("speed [m/s]", "max |y - y_t| per 1 s [mm]"), ("speed [m/s]", "frequency [Hz]"),
+              ("y - y_t [mm]", "y_dot [m/s]"), ("speed [m/s]", "Y/Q, 2 m mean [-]"),
+              ("speed [m/s]", "|sum Y| [kN]"), ("speed [m/s]", "instability r.m.s. [kN]")]
+    step = max(1, len(y) // 20000)
+    axes[0, 2].plot(1000 * y[::step], vy[::step], lw=0.3)
+    axes[0, 2].set_title("phase portrait, whole run", fontsize=9)
+    axes[0, 0].legend(fontsize=7)
+    for ax, (xl, yl) in zip(axes.flat, labels):
+        ax.set_xlabel(xl)
+        ax.set_ylabel(yl)
+        ax.grid(alpha=0.3)
+    loads = ", ".join(f"{r.axle_load / 1000:g}" for r in results)
+    title = (f"{results[0].model} {results[0].contact}, axle loads {loads} kN, track {track}"
+             if results else "ramp recording")
+    fig.suptitle(title + " -- dashed: linear critical speed, dotted: "
+                 "nonlinear (on the way down), dash-dot: EN 14363 limits", fontsize=10)
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+    plt.close(fig)

@@ -17,10 +17,7 @@ defines every quantity; the three critical speeds are never conflated:
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Iterable, Sequence
-from concurrent.futures import ProcessPoolExecutor, as_completed
-from dataclasses import dataclass, field
-from multiprocessing import get_context
+from collections.abc import Callable, Sequence
 from typing import Any
 
 import numpy as np
@@ -29,7 +26,16 @@ from ..model.integrate import Trace, trace, trace_lanes
 from ..model.linear import hunting_mode
 from ..model.params import Config, from_flat, to_flat
 from .critical_speed import linear_critical_speed
-from .steady import crossing_frequency, distinct, envelopes, poincare_peaks, steady_state
+from .results import Case, CaseResult, Portrait, RampRun, SweepPoint
+from .steady import (
+    WINDOW,
+    crossing_frequency,
+    distinct,
+    envelopes,
+    poincare_peaks,
+    steady_state,
+)
+from .tasks import run_tasks
 
 SAMPLE_DT = 0.002  # [s] recording interval of sweep runs
 BRANCH_Y0 = {"small": 1e-4, "large": 0.011}  # initial y [m]; 11 mm starts in flange contact
@@ -39,20 +45,7 @@ RAMP_RATE = -0.01  # [m/s^2] deceleration of the one-run method
 RAMP_SETTLE = 10.0  # [s] at the top speed before the ramp starts
 RAMP_WINDOW = 1.0  # [s] envelope window of the ramp
 REFINE_POINTS = 4  # extra speeds inside the bracketing grid interval (resolution step/5)
-
-
-@dataclass(frozen=True)
-class Case:
-    """One model x contact x load combination."""
-
-    model: str
-    contact: str
-    axle_load: float  # [N]
-
-    @property
-    def label(self) -> str:
-        """Short label for plots: '3dof dcc 18 kN'."""
-        return f"{self.model} {self.contact} {self.axle_load / 1000:g} kN"
+ANALYSED_WINDOWS = 3  # the transient criterion's last windows: where the frequency is read
 
 
 def _config(flat: dict, case: Case, **extra: Any) -> Config:
@@ -64,19 +57,20 @@ MAX_EXTENSIONS = 3  # a run not yet at rest or settled is extended up to 3 more 
 LANES_PER_TASK = 16  # speeds per Dask task of a sweep (lanes of one run_points call)
 
 
-def run_point(flat: dict, case: Case, speed: float, branch: str, duration: float) -> dict:
-    """Simulate one point of a sweep and measure its steady state (JSON point object);
-    :func:`run_points` with one speed.
+def run_point(flat: dict, case: Case, speed: float, branch: str,
+              duration: float) -> SweepPoint:
+    """Simulate one point of a sweep and measure its steady state; :func:`run_points` with
+    one speed.
     """
     return run_points(flat, case, [speed], branch, duration)[0]
 
 
 def run_points(flat: dict, case: Case, speeds: Sequence[float], branch: str,
-               duration: float, threads: int = 1) -> list[dict]:
+               duration: float, threads: int = 1) -> list[SweepPoint]:
     """Simulate the points of one case and branch at ``speeds``, stepped together as lanes
     (``model.trace_lanes``: each lane equals its own run bit for bit; over ``threads`` of
-    numba's threads, 0 for all, 1 for none), and measure each steady state (JSON point
-    objects, in ``speeds`` order).
+    numba's threads, 0 for all, 1 for none), and measure each steady state (in ``speeds``
+    order).
 
     A run that has not converged (rest, settled or a geometric decay) after ``duration`` is
     continued, up to MAX_EXTENSIONS more times (near bifurcations the transients are
@@ -85,7 +79,7 @@ def run_points(flat: dict, case: Case, speeds: Sequence[float], branch: str,
     configs = [_config(flat, case, speed=v) for v in speeds]
     unstable = [hunting_mode(c, v).damping_rate > 0.0 for c, v in zip(configs, speeds)]
     chunks: list[list[Trace]] = [[] for _ in speeds]
-    results: list[dict | None] = [None] * len(speeds)
+    results: list[SweepPoint | None] = [None] * len(speeds)
     active = list(range(len(speeds)))
     for extension in range(MAX_EXTENSIONS + 1):
         parts = trace_lanes([configs[i] for i in active], duration, SAMPLE_DT,
@@ -119,13 +113,17 @@ def _done(st, unstable: bool, n_chunks: int) -> bool:
 
 
 def _point_result(config: Config, speed: float, branch: str, run: Trace, st,
-                  unstable: bool, simulated: float) -> dict:
-    """The JSON point object of a finished run and its steady state (None: it failed)."""
-    point = {"speed_mps": speed, "branch": branch}
+                  unstable: bool, simulated: float) -> SweepPoint:
+    """The point of a finished run and its steady state (None: it failed).
+
+    The frequency is that of the analysed window (the transient criterion's last
+    ANALYSED_WINDOWS windows: a settled cycle there, whichever disturbance the run started
+    from); two or more Poincare peaks of a settled run are checked against the period-1
+    cycle's Floquet multipliers (:func:`doubling_verdict`).
+    """
     if st is None:
-        return {**point, "max_abs_y_m": None, "max_abs_psi_rad": None, "y_peaks_m": [],
-                "frequency_hz": None, "flange_contact": None, "steady": "failed",
-                "hunting": False, "simulated_s": simulated}
+        return SweepPoint(speed, branch, None, None, (), None, None, "failed", False,
+                          simulated)
     y, yaw, vy = run.y, run.yaw, run.vy
     part = slice(st.start, None)
     y_max = float(np.abs(y[part]).max())
@@ -139,15 +137,42 @@ def _point_result(config: Config, speed: float, branch: str, run: Trace, st,
     scale = amplitude / y_max if y_max > 0 else 0.0
     tail = slice(max(st.start, len(y) - len(y) // 4), None)  # Poincare set: last quarter
     peaks = poincare_peaks(y[tail], vy[tail])
-    return {**point,
-            "max_abs_y_m": amplitude,
-            "max_abs_psi_rad": float(np.abs(yaw[part]).max() * scale),
-            "y_peaks_m": distinct(peaks[peaks > AMP_FLOOR]) if hunting else [],
-            "frequency_hz": crossing_frequency(y[part], vy[part], SAMPLE_DT),
-            "flange_contact": bool(hunting and y_max > config.wheelset.delta),
-            "steady": st.status,
-            "hunting": bool(hunting),
-            "simulated_s": simulated}
+    y_peaks = tuple(distinct(peaks[peaks > AMP_FLOOR])) if hunting else ()
+    analysed = slice(max(0, len(y) - ANALYSED_WINDOWS * int(round(WINDOW / SAMPLE_DT))), None)
+    frequency = crossing_frequency(y[analysed], vy[analysed], SAMPLE_DT)
+    steady = st.status
+    if steady == "settled" and len(y_peaks) >= 2 and frequency:
+        if doubling_verdict(config, speed, run.state, 1.0 / frequency) != "period_doubling":
+            steady = "unsettled"
+    return SweepPoint(speed, branch, amplitude, float(np.abs(yaw[part]).max() * scale),
+                      y_peaks, frequency, bool(hunting and y_max > config.wheelset.delta),
+                      steady, bool(hunting), simulated)
+
+
+def doubling_verdict(config: Config, speed: float, state: np.ndarray,
+                     period: float) -> str:
+    """Whether a settled run with two or more Poincare peaks has doubled its period, by
+    the Floquet multipliers of the period-1 cycle through its final ``state``:
+    "period_doubling" if that cycle is unstable through a real multiplier below -1, "slow
+    transient" if it is stable (the peaks are a mode still decaying), "not converged" if
+    no period-1 cycle was found near the run (or the track is not the seed's perfect one,
+    where there is no periodic orbit to shoot for).
+    """
+    if config.track.track_irregularity != "none":
+        return "not converged"
+    from .continuation import Continuation  # shooting: continuation's own corrector
+
+    cont = Continuation(config, speed, speed)
+    u = cont.flow.reduce(state)
+    orbit = cont.flow.orbit(u, period, speed, samples=200)
+    vy = orbit[:, cont.flow.vy]
+    cross = np.nonzero((vy[:-1] > 0.0) & (vy[1:] <= 0.0))[0]
+    start = orbit[cross[0] + 1] if cross.size else orbit[int(np.argmax(orbit[:, cont.flow.y]))]
+    point = cont.start_from(start, period, speed)
+    if point is None:
+        return "not converged"
+    real = point.multipliers[np.abs(point.multipliers.imag) < 1e-7].real
+    return "period_doubling" if real.size and real.min() < -1.0 else "slow transient"
 
 
 RAMP_FAST = -0.5  # [m/s^2] from the top speed down to V_H + RAMP_SLOW_FROM
@@ -190,7 +215,7 @@ RAMP_CHUNK = 50.0  # [s] the slow ramp runs in chunks and stops once the cycle c
 
 
 def run_ramp(flat: dict, case: Case, speed_max: float, speed_min: float,
-             linear_speed: float | None) -> dict:
+             linear_speed: float | None) -> RampRun:
     """One-run method (GENSYS): settle on the hunting cycle at ``speed_max`` from a large
     disturbance, decelerate fast to V_H + 3 m/s, settle there, then decelerate at RAMP_RATE
     towards ``speed_min``. The nonlinear critical speed is where the envelope falls below
@@ -230,130 +255,49 @@ def run_ramp(flat: dict, case: Case, speed_max: float, speed_min: float,
         index = collapse_index(envs, first, noise)
         if index is not None:
             collapse = speeds[index]
-    return {"speeds": speeds, "envelope": envs, "collapse_speed": collapse,
-            "forced_envelope": noise,
-            "hunting_at_start": bool(first is not None and first > AMP_FLOOR)}
+    return RampRun(tuple(speeds), tuple(envs), collapse, noise,
+                   bool(first is not None and first > AMP_FLOOR))
 
 
 def run_portrait(flat: dict, case: Case, speed: float, duration: float = 30.0,
-                 y0: float = 1e-3) -> dict:
+                 y0: float = 1e-3) -> Portrait:
     """Trajectory for a phase portrait (y, y_dot, psi, psi_dot), seed Fig. 13."""
     config = _config(flat, case, speed=speed)
     run = trace(config, duration, SAMPLE_DT, y0)
-    return {"y": run.y, "vy": run.vy, "yaw": run.yaw, "vyaw": run.vyaw,
-            "delta": config.wheelset.delta}
+    return Portrait(run.y, run.vy, run.yaw, run.vyaw, config.wheelset.delta)
 
 
-# ----- running many points -----
+# ----- the sweep of many cases -----
 
-def _call(task):
-    func, args = task
-    return func(*args)
-
-
-def run_tasks(tasks: Sequence[tuple[Callable, tuple]], jobs: int = 1,
-              scheduler: str | None = None, progress: Callable[[int], None] | None = None,
-              on_result: Callable[[int, Any], None] | None = None) -> list:
-    """Run ``(function, args)`` tasks serially, on ``jobs`` processes or on a Dask
-    scheduler; results in task order. ``progress(n)`` is called as tasks finish, and
-    ``on_result(index, result)`` with each result as it comes (to keep it at once).
-    """
-    results: list = [None] * len(tasks)
-    if on_result is not None:
-        def keep(i: int, result: Any) -> None:
-            results[i] = result
-            on_result(i, result)
-    else:
-        def keep(i: int, result: Any) -> None:
-            results[i] = result
-    if scheduler:
-        from dask.distributed import Client
-        from dask.distributed import as_completed as dask_completed
-
-        client = Client(scheduler) if isinstance(scheduler, str) else scheduler
-        try:
-            futures = client.map(_call, list(tasks), pure=False)
-            index = {f.key: i for i, f in enumerate(futures)}
-            for future in dask_completed(futures):
-                keep(index[future.key], future.result())
-                if progress:
-                    progress(1)
-        finally:
-            if isinstance(scheduler, str):
-                client.close()
-        return results
-    if jobs <= 1 or len(tasks) <= 1:
-        for i, task in enumerate(tasks):
-            keep(i, _call(task))
-            if progress:
-                progress(1)
-        return results
-    with ProcessPoolExecutor(max_workers=jobs, mp_context=get_context("fork")) as pool:
-        futures = {pool.submit(_call, task): i for i, task in enumerate(tasks)}
-        for future in as_completed(futures):
-            keep(futures[future], future.result())
-            if progress:
-                progress(1)
-    return results
-
-
-@dataclass
-class CaseResult:
-    """Everything a sweep found for one case (JSON object of ``hunting sweep``)."""
-
-    case: Case
-    points: list[dict]
-    linear_critical_speed: float | None = None
-    hunting_frequency: float | None = None
-    sweep_onset_speed: float | None = None
-    nonlinear_critical_speed: float | None = None
-    nonlinear_critical_speed_ramp: float | None = None
-    flange_onset_speed: float | None = None
-    hopf_type: str | None = None
-    period_doubling_speed: float | None = None
-    ramp: dict = field(default_factory=dict)
-    refined: list[dict] = field(default_factory=list)  # extra points inside brackets
-
-    def as_json(self) -> dict:
-        """DESIGN.md section 6 keys (snake_case, unit suffix)."""
-        return {
-            "model": self.case.model, "contact": self.case.contact,
-            "axle_load_n": self.case.axle_load,
-            "linear_critical_speed_mps": _r(self.linear_critical_speed),
-            "nonlinear_critical_speed_mps": _r(self.nonlinear_critical_speed),
-            "nonlinear_critical_speed_ramp_mps": _r(self.nonlinear_critical_speed_ramp),
-            "sweep_onset_speed_mps": _r(self.sweep_onset_speed),
-            "flange_onset_speed_mps": _r(self.flange_onset_speed),
-            "hopf_type": self.hopf_type,
-            "period_doubling_speed_mps": _r(self.period_doubling_speed),
-            "points": self.points,
-        }
-
-
-def _r(value: float | None) -> float | None:
-    return None if value is None else round(float(value), 4)
-
-
-def _alive(point: dict) -> bool:
-    return bool(point["hunting"])
-
-
-def _first(points: Iterable[dict], predicate) -> float | None:
-    speeds = sorted(p["speed_mps"] for p in points if predicate(p))
+def _first(points: Sequence[SweepPoint], predicate) -> float | None:
+    speeds = sorted(p.speed for p in points if predicate(p))
     return speeds[0] if speeds else None
 
 
-def _bracket(points: list[dict], branch: str | None, predicate) -> tuple[float, float] | None:
+def _bracket(points: Sequence[SweepPoint], branch: str | None,
+             predicate) -> tuple[float, float] | None:
     """Grid interval (last speed without, first speed with) the property, or None."""
-    chosen = sorted((p for p in points if branch is None or p["branch"] == branch),
-                    key=lambda p: p["speed_mps"])
-    speeds = sorted({p["speed_mps"] for p in chosen})
+    chosen = [p for p in points if branch is None or p.branch == branch]
+    speeds = sorted({p.speed for p in chosen})
     for lo, hi in zip(speeds, speeds[1:]):
-        has_hi = any(predicate(p) for p in chosen if p["speed_mps"] == hi)
-        has_lo = any(predicate(p) for p in chosen if p["speed_mps"] == lo)
+        has_hi = any(predicate(p) for p in chosen if p.speed == hi)
+        has_lo = any(predicate(p) for p in chosen if p.speed == lo)
         if has_hi and not has_lo:
             return lo, hi
     return None
+
+
+def _alive(point: SweepPoint) -> bool:
+    return point.hunting
+
+
+def _touches(point: SweepPoint) -> bool:
+    return bool(point.flange_contact)
+
+
+# what each refinement brackets: (name, branch, property)
+REFINEMENTS = (("onset", "small", _alive), ("nonlinear", "large", _alive),
+               ("flange", "large", _touches))
 
 
 def sweep(cases: Sequence[Case], speeds: Sequence[float], duration: float = 20.0,
@@ -387,70 +331,67 @@ def sweep(cases: Sequence[Case], speeds: Sequence[float], duration: float = 20.0
         if progress:
             progress(n, total[0])
 
-    lanes = run_tasks(tasks, 1, scheduler, lambda n: None,
-                      on_result=lambda i, out: tick(len(out)))
-    results = []
+    lanes = run_tasks(tasks, 1, scheduler, on_result=lambda i, out: tick(len(out)))
+    grid: list[tuple[SweepPoint, ...]] = []
     per_case = 2 * len(groups)
-    for i, case in enumerate(cases):
+    for i in range(len(cases)):
         points = [p for out in lanes[i * per_case:(i + 1) * per_case] for p in out]
-        by_branch = {b: [p for p in points if p["branch"] == b] for b in ("small", "large")}
-        # the order of the per-point tasks before: speed-major, small then large
-        results.append(CaseResult(case, [by_branch[b][k] for k in range(len(speeds))
-                                         for b in ("small", "large")]))
+        by_branch = {b: [p for p in points if p.branch == b] for b in ("small", "large")}
+        # speed-major, small then large
+        grid.append(tuple(by_branch[b][k] for k in range(len(speeds))
+                          for b in ("small", "large")))
     # round 2: refinements inside the bracketing intervals, and the ramps (all in parallel)
     extra: list[tuple[int, str, tuple]] = []
-    for i, res in enumerate(results):
-        lin = linear_critical_speed(_config(flat, res.case))
-        res.linear_critical_speed, res.hunting_frequency = lin.speed, lin.frequency
+    linear = []
+    for i, (case, points) in enumerate(zip(cases, grid)):
+        lin = linear_critical_speed(_config(flat, case))
+        linear.append(lin)
         if refine:
-            for what, branch, pred in (("onset", "small", _alive),
-                                       ("nonlinear", "large", _alive),
-                                       ("flange", "large", lambda p: bool(p["flange_contact"]))):
-                bracket = _bracket(res.points, branch, pred)
+            for what, branch, predicate in REFINEMENTS:
+                bracket = _bracket(points, branch, predicate)
                 if bracket:
                     lo, hi = bracket
                     for v in np.linspace(lo, hi, REFINE_POINTS + 2)[1:-1]:
-                        extra.append((i, what, (run_point, (flat, res.case, float(v), branch,
+                        extra.append((i, what, (run_point, (flat, case, float(v), branch,
                                                             duration))))
-        top = [p for p in res.points if p["branch"] == "large"
-               and p["speed_mps"] == max(speeds)]
-        if ramp and speeds and top and top[0]["hunting"]:  # a cycle to follow down
-            extra.append((i, "ramp", (run_ramp, (flat, res.case, max(speeds), min(speeds),
+        top = [p for p in points if p.branch == "large" and p.speed == max(speeds)]
+        if ramp and speeds and top and top[0].hunting:  # a cycle to follow down
+            extra.append((i, "ramp", (run_ramp, (flat, case, max(speeds), min(speeds),
                                                  lin.speed))))
     total[0] += len(extra)
     done = run_tasks([task for _, _, task in extra], jobs, scheduler, tick)
-    refined: dict[tuple[int, str], list[dict]] = {}
+    ramps: dict[int, RampRun] = {}
+    refined: dict[tuple[int, str], list[SweepPoint]] = {}
     for (i, what, _), out in zip(extra, done):
         if what == "ramp":
-            results[i].ramp = out
+            ramps[i] = out
         else:
             refined.setdefault((i, what), []).append(out)
-    for i, res in enumerate(results):
-        _summarise(res, *(refined.get((i, what), []) for what in ("onset", "nonlinear",
-                                                                   "flange")))
-    return results
+    return [_summarise(case, points, linear[i].speed, linear[i].frequency, ramps.get(i),
+                       *(refined.get((i, what), []) for what, _, _ in REFINEMENTS))
+            for i, (case, points) in enumerate(zip(cases, grid))]
 
 
-def _summarise(res: CaseResult, fine_onset: list[dict], fine_nonlinear: list[dict],
-               fine_flange: list[dict]) -> None:
-    pts = res.points
-    res.sweep_onset_speed = _first([p for p in pts if p["branch"] == "small"] + fine_onset,
-                                   _alive)
-    res.nonlinear_critical_speed = _first(
-        [p for p in pts if p["branch"] == "large"] + fine_nonlinear, _alive)
-    small_onset = res.sweep_onset_speed
-    if small_onset is not None and (res.nonlinear_critical_speed is None
-                                    or small_onset < res.nonlinear_critical_speed):
-        # a small cycle born at a supercritical Hopf point persists there too
-        res.nonlinear_critical_speed = small_onset
-    res.flange_onset_speed = _first(pts + fine_flange, lambda p: bool(p["flange_contact"]))
-    res.refined = fine_onset + fine_nonlinear + fine_flange
-    res.nonlinear_critical_speed_ramp = res.ramp.get("collapse_speed") if res.ramp else None
-    if res.linear_critical_speed is not None and res.nonlinear_critical_speed is not None:
-        res.hopf_type = ("subcritical" if res.nonlinear_critical_speed
-                         < res.linear_critical_speed - HOPF_MARGIN else "supercritical")
-    res.period_doubling_speed = _first(
-        pts, lambda p: p["steady"] == "settled" and len(p["y_peaks_m"]) >= 2)
+def _summarise(case: Case, points: tuple[SweepPoint, ...], linear: float | None,
+               frequency: float | None, ramp: RampRun | None, fine_onset: list[SweepPoint],
+               fine_nonlinear: list[SweepPoint], fine_flange: list[SweepPoint]) -> CaseResult:
+    """The case's speeds from its grid points, refinements and ramp (docs/ANALYSIS.md)."""
+    onset = _first([p for p in points if p.branch == "small"] + fine_onset, _alive)
+    nonlinear = _first([p for p in points if p.branch == "large"] + fine_nonlinear, _alive)
+    if onset is not None and (nonlinear is None or onset < nonlinear):
+        nonlinear = onset  # a small cycle born at a supercritical Hopf point persists there
+    hopf_type = None
+    if linear is not None and nonlinear is not None:
+        hopf_type = "subcritical" if nonlinear < linear - HOPF_MARGIN else "supercritical"
+    # a period doubling only where the cycle settled and its multipliers confirm it
+    doubling = _first(points, lambda p: p.steady == "settled" and len(p.y_peaks) >= 2)
+    return CaseResult(
+        case, points, linear_critical_speed=linear, nonlinear_critical_speed=nonlinear,
+        nonlinear_critical_speed_ramp=ramp.collapse_speed if ramp else None,
+        sweep_onset_speed=onset, flange_onset_speed=_first(list(points) + fine_flange,
+                                                           _touches),
+        hopf_type=hopf_type, period_doubling_speed=doubling, hunting_frequency=frequency,
+        ramp=ramp, refined=tuple(fine_onset + fine_nonlinear + fine_flange))
 
 
 def speed_grid(speed_min: float, speed_max: float, step: float) -> list[float]:

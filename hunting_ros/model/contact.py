@@ -13,13 +13,12 @@ import math
 import numpy as np
 from numba import njit
 
-# seed Table 1: C_ij = c1 (b/a)^c2 + c3, nu = 0.28, valid for 0.1 <= b/a <= 1
-KALKER_FIT = {
-    "C11": (1.2460, -0.8524, 2.9650),
-    "C22": (1.6650, -0.8238, 2.0310),
-    "C23": (0.8630, -1.2200, 0.6391),
-    "C33": (0.7695, 1.0080, 0.4180),
-}
+# seed Table 1: C_ij = c1 (b/a)^c2 + c3, nu = 0.28, valid for 0.1 <= b/a <= 1 (numba
+# takes these module tuples as compile-time constants)
+C11_FIT = (1.2460, -0.8524, 2.9650)
+C22_FIT = (1.6650, -0.8238, 2.0310)
+C23_FIT = (0.8630, -1.2200, 0.6391)
+C33_FIT = (0.7695, 1.0080, 0.4180)
 KALKER_FIT_RANGE = (0.1, 1.0)  # b/a range of Kalker's table behind the fits
 KALKER_FIT_NU = 0.28
 
@@ -139,10 +138,10 @@ def hertz_shape_cos2(cos2yaw, k3, d1, d2, exact):
 def kalker_coefficients(b_over_a):
     """Kalker C11, C22, C23, C33 from the seed Table 1 fits (seed Eq. 45)."""
     log_r = math.log(b_over_a)  # one logarithm for the four powers r^c = exp(c log r)
-    c11 = 1.2460 * math.exp(-0.8524 * log_r) + 2.9650
-    c22 = 1.6650 * math.exp(-0.8238 * log_r) + 2.0310
-    c23 = 0.8630 * math.exp(-1.2200 * log_r) + 0.6391
-    c33 = 0.7695 * math.exp(1.0080 * log_r) + 0.4180
+    c11 = C11_FIT[0] * math.exp(C11_FIT[1] * log_r) + C11_FIT[2]
+    c22 = C22_FIT[0] * math.exp(C22_FIT[1] * log_r) + C22_FIT[2]
+    c23 = C23_FIT[0] * math.exp(C23_FIT[1] * log_r) + C23_FIT[2]
+    c33 = C33_FIT[0] * math.exp(C33_FIT[1] * log_r) + C33_FIT[2]
     return c11, c22, c23, c33
 
 

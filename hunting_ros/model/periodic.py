@@ -58,6 +58,10 @@ class Flow:
         self.scales = np.array([SCALES[name] for name in self.labels])
         self.kernel = kernel_for(config)
 
+    def reduce(self, state: np.ndarray) -> np.ndarray:
+        """The reduced state of a full one."""
+        return np.asarray(state)[self._index]
+
     def _full(self, u: np.ndarray) -> np.ndarray:
         s = np.zeros(self.kernel.n_state)
         s[self._index] = u

@@ -31,6 +31,7 @@ import zstandard
 from mcap.records import Schema
 
 from . import RecordingError
+from .results import FileInfo, RecordingInfo
 
 MAGIC = b"\x89MCAP0\r\n"
 MAX_RECORD = 16 * 1024 * 1024  # [bytes] larger non-chunk records are damage
@@ -272,10 +273,6 @@ class BagReader:
                                              for x in status.lost):
                 status.lost.append("file not closed (no footer)")
 
-    def _topic(self, msg: RawMessage) -> str | None:
-        channel = self.channels.get(msg.channel_id)
-        return channel.topic if channel else None
-
     def _wants(self, wanted, msg: RawMessage) -> bool:
         """``wanted(topic)`` of the message's channel, asked once per channel."""
         if wanted is None:
@@ -493,7 +490,7 @@ def decoded(reader: BagReader | Recovered,
         reader.decode_failures.update(decoder.failed)
 
 
-def info(run: str | Path) -> dict:
+def info(run: str | Path) -> RecordingInfo:
     """Topics, counts, duration, completeness and damage of a recording (streamed)."""
     reader = BagReader(run)
     counts: dict[int, int] = {}
@@ -511,17 +508,11 @@ def info(run: str | Path) -> dict:
         schema = reader.schemas.get(channel.schema_id) if channel else None
         entry = topics.setdefault(name, {"type": schema.name if schema else "?", "count": 0})
         entry["count"] += n
-    return {
-        "message_count": total,
-        "duration_s": (last - first) / 1e9 if total else 0.0,
-        "topics": topics,
-        "complete": reader.complete,
-        "needs_repair": not reader.complete or _metadata_yaml_stale(reader.run, total),
-        "lost": reader.lost,
-        "files": [{"path": f.path.name, "messages": f.messages, "closed": f.footer,
-                   "readable": f.readable} for f in reader.files],
-        "configuration": reader.metadata.get("hunting_ros", {}),
-    }
+    return RecordingInfo(
+        total, (last - first) / 1e9 if total else 0.0, topics, reader.complete,
+        not reader.complete or _metadata_yaml_stale(reader.run, total), tuple(reader.lost),
+        tuple(FileInfo(f.path.name, f.messages, f.footer, f.readable) for f in reader.files),
+        reader.metadata.get("hunting_ros", {}))
 
 
 def _metadata_yaml_stale(run: Path, total: int) -> bool:

@@ -19,6 +19,7 @@ import yaml
 
 from . import RecordingError
 from .reader import BagReader
+from .results import Repair
 from .writer import BagWriter
 
 
@@ -39,11 +40,11 @@ def _known_hashes(run: Path) -> dict[str, str]:
         return {}
 
 
-def repair(run: str | Path, out: str | Path | None = None) -> dict:
+def repair(run: str | Path, out: str | Path | None = None) -> Repair:
     """Rewrite ``run`` into the complete bag folder ``out`` (default ``RUN_repaired``).
 
-    :returns: {"out", "messages", "topics", "lost"}: where it went, how many messages were
-        recovered (per topic), and what the source had lost
+    :returns: where it went, how many messages were recovered (per topic), and what the
+        source had lost
     :raises RecordingError: ``out`` exists and is not empty, or nothing is readable
     """
     run = Path(run)
@@ -80,5 +81,4 @@ def repair(run: str | Path, out: str | Path | None = None) -> dict:
     except RecordingError:
         writer.abandon()
         raise
-    return {"out": str(out), "messages": sum(counts.values()), "topics": counts,
-            "lost": lost}
+    return Repair(str(out), sum(counts.values()), counts, tuple(lost))

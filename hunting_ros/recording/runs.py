@@ -26,6 +26,7 @@ from ..model.params import Config, ParameterError, from_flat
 from ..model.schema import BY_NAME
 from . import RecordingError
 from .reader import BagReader, Decoder
+from .results import Resimulation
 
 COMMAND_TOPICS = {"cmd/speed": "speed", "cmd/axle_load": "axle_load", "cmd/reset": "reset"}
 # running-safety topics -> their field(s) in Run.safety
@@ -239,10 +240,9 @@ def load_run(path: str | Path) -> Run:
                lost, reader.complete)
 
 
-def resimulate(run: Run) -> dict:
+def resimulate(run: Run) -> Resimulation:
     """Re-run the stored configuration through the recorded events; compare the states.
 
-    :returns: {"samples", "max_abs_y_deviation_m", "max_abs_yaw_deviation_rad"}
     :raises RecordingError: a stored command that is invalid, or a re-simulation beyond
         MAX_RESIM_STEPS (a stored time step far below the node's)
     """
@@ -273,5 +273,4 @@ def resimulate(run: Run) -> dict:
             except ParameterError as exc:
                 raise RecordingError(f"stored command at {time_ns * 1e-9:.3f} s is invalid: "
                                      f"{exc}") from None
-    return {"samples": compared, "max_abs_y_deviation_m": float(dev_y),
-            "max_abs_yaw_deviation_rad": float(dev_yaw)}
+    return Resimulation(compared, float(dev_y), float(dev_yaw), len(run.commands))

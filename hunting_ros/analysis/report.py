@@ -1,0 +1,288 @@
+"""
+Text, CSV and Markdown of every result: the one place results are formatted.
+
+The algorithms return records (``results.py``, ``recording.results``); the CLI verbs hand
+them here and write what comes back to a file or the terminal. JSON is each record's own
+``to_json``; nothing here computes. Recording results (info, repair, re-simulation) are
+formatted from their fields, so this module needs no import of the recording layer.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import math
+from collections.abc import Iterable, Sequence
+
+from ..model.records import rounded
+from .results import CaseResult, ContinuationCase, CriticalSpeed, RampAnalysis, StabilityMap
+
+
+def _speed(value: float | None) -> str:
+    return "   -  " if value is None else f"{value:6.2f}"
+
+
+def _cell(value: float | None) -> str:
+    return "-" if value is None else f"{value:.2f}"
+
+
+def _cells(values: Iterable[float]) -> str:
+    return ", ".join(f"{v:.2f}" for v in values) or "-"
+
+
+def csv_text(header: Sequence[str], rows: Iterable[Sequence]) -> str:
+    """CSV of a header and rows (the csv module's dialect: None as empty, CRLF lines)."""
+    buffer = io.StringIO()
+    writer = csv.writer(buffer)
+    writer.writerow(header)
+    writer.writerows(rows)
+    return buffer.getvalue()
+
+
+# ----- critical-speed -----
+def critical_speed_line(r: CriticalSpeed) -> str:
+    """One readable line: speed in m/s and km/h, frequency."""
+    head = f"{r.model} {r.contact} axle load {r.axle_load:.0f} N:"
+    if r.speed is None:
+        return f"{head} no linear critical speed ({r.message})"
+    return (f"{head} linear critical speed {r.speed:.2f} m/s ({r.speed * 3.6:.1f} km/h), "
+            f"hunting frequency {r.frequency:.3f} Hz")
+
+
+def critical_speed_markdown(rows: Sequence[CriticalSpeed]) -> str:
+    """Markdown table of critical speeds (the README table)."""
+    lines = ["| model | contact | axle load [kN] | linear critical speed [m/s] | "
+             "hunting frequency [Hz] | f11 at centre [MN] |",
+             "|---|---|---:|---:|---:|---:|"]
+    for r in rows:
+        freq = "-" if r.frequency is None else f"{r.frequency:.3f}"
+        lines.append(f"| {r.model} | {r.contact} | {r.axle_load / 1000:.0f} | "
+                     f"{_cell(r.speed)} | {freq} | {r.creep_coefficients[0] / 1e6:.3f} |")
+    return "\n".join(lines)
+
+
+# ----- sweep -----
+def sweep_line(r: CaseResult) -> str:
+    """One line per case: its critical speeds and Hopf type."""
+    line = (f"{r.case.label:22} linear {_speed(r.linear_critical_speed)}  onset "
+            f"{_speed(r.sweep_onset_speed)}  nonlinear {_speed(r.nonlinear_critical_speed)} "
+            f"(ramp {_speed(r.nonlinear_critical_speed_ramp)})  flange "
+            f"{_speed(r.flange_onset_speed)}  {r.hopf_type or '-':12} period doubling "
+            f"{_speed(r.period_doubling_speed)} m/s")
+    unsettled = r.unsettled_doubling_speeds
+    if unsettled:
+        line += f" (unsettled peaks at {_cells(unsettled)} m/s: Floquet-checked, none)"
+    return line
+
+
+SWEEP_CSV_HEADER = ("model", "contact", "axle_load_n", "speed_mps", "branch", "max_abs_y_m",
+                    "max_abs_psi_rad", "frequency_hz", "flange_contact", "hunting", "steady",
+                    "y_peaks_m")
+
+
+def sweep_csv(results: Sequence[CaseResult]) -> str:
+    """One row per point, grid and refined, by speed then branch."""
+    rows = []
+    for r in results:
+        for p in sorted(r.points + r.refined, key=lambda q: (q.speed, q.branch)):
+            rows.append([r.case.model, r.case.contact, r.case.axle_load, p.speed, p.branch,
+                         p.max_abs_y, p.max_abs_psi, p.frequency, p.flange_contact,
+                         p.hunting, p.steady, " ".join(f"{v:.6g}" for v in p.y_peaks)])
+    return csv_text(SWEEP_CSV_HEADER, rows)
+
+
+def critical_speeds_markdown(results: Sequence[CaseResult]) -> str:
+    """Markdown table of the sweep's critical speeds of every case, each column naming
+    its method (paper-figures' critical_speeds.md).
+    """
+    lines = ["| model | contact | axle load [kN] | linear (Hopf), eigenvalues [m/s] | "
+             "sweep onset, brute force small [m/s] | nonlinear, brute force large [m/s] | "
+             "nonlinear, ramp [m/s] | flange onset, brute force [m/s] | Hopf type, brute "
+             "force | period doubling, brute force + Floquet check [m/s] |",
+             "|---|---|---:|---:|---:|---:|---:|---:|---|---:|"]
+    for r in results:
+        doubling = _cell(r.period_doubling_speed)
+        if r.unsettled_doubling_speeds:
+            doubling += f" (unsettled at {_cells(r.unsettled_doubling_speeds)})"
+        lines.append(
+            f"| {r.case.model} | {r.case.contact} | {r.case.axle_load / 1000:g} | "
+            f"{_cell(r.linear_critical_speed)} | {_cell(r.sweep_onset_speed)} | "
+            f"{_cell(r.nonlinear_critical_speed)} | {_cell(r.nonlinear_critical_speed_ramp)} | "
+            f"{_cell(r.flange_onset_speed)} | {r.hopf_type or '-'} | {doubling} |")
+    return "\n".join(lines)
+
+
+# ----- continuation -----
+def continuation_table(results: Sequence[ContinuationCase]) -> str:
+    """One line per case, then one per special point (plain text)."""
+    lines = []
+    for c in results:
+        main = c.branches[0]
+        lines.append(f"{c.label:22} Hopf {_speed(rounded(c.hopf_speed))} "
+                     f"({c.hopf_type or '-'})  nonlinear "
+                     f"{_speed(rounded(c.nonlinear_critical_speed))}  flange "
+                     f"{_speed(rounded(c.flange_onset_speed))}  points "
+                     f"{sum(len(b.points) for b in c.branches)}: {main.message}")
+    lines.append("")
+    lines.append(f"{'case':22} {'branch':26} {'special point':16} {'V [m/s]':>8} "
+                 f"{'period [s]':>10} {'max|y| [mm]':>11}")
+    for c in results:
+        for b in c.branches:
+            for s in b.specials:
+                lines.append(f"{c.label:22} {b.label:26} {s.kind:16} "
+                             f"{round(s.speed, 4):8.3f} {s.period:10.4f} "
+                             f"{1000 * s.amplitude_y:11.3f}")
+    return "\n".join(lines)
+
+
+CONTINUATION_CSV_HEADER = ("model", "contact", "axle_load_n", "branch", "speed_mps",
+                           "period_s", "frequency_hz", "amplitude_y_m", "amplitude_yaw_rad",
+                           "stable", "flange_contact", "largest_multiplier_abs",
+                           "trivial_multiplier_abs")
+
+
+def continuation_csv(results: Sequence[ContinuationCase]) -> str:
+    """One row per cycle of every branch."""
+    rows = []
+    for c in results:
+        for b in c.branches:
+            for p in b.points:
+                rows.append([c.model, c.contact, c.axle_load, b.label, p.speed, p.period,
+                             p.frequency, p.amplitude_y, p.amplitude_yaw, p.stable, p.flange,
+                             max(math.hypot(m.real, m.imag) for m in p.multipliers),
+                             math.hypot(p.trivial.real, p.trivial.imag)])
+    return csv_text(CONTINUATION_CSV_HEADER, rows)
+
+
+def continuation_markdown(results: Sequence[ContinuationCase]) -> str:
+    """Markdown table of the continuation's speeds of every case."""
+    lines = ["| model | contact | axle load [kN] | Hopf [m/s] | Hopf type | nonlinear [m/s] | "
+             "flange onset [m/s] | folds [m/s] | period doubling [m/s] | torus [m/s] |",
+             "|---|---|---:|---:|---|---:|---:|---:|---:|---:|"]
+    for c in results:
+        lines.append(
+            f"| {c.model} | {c.contact} | {c.axle_load / 1000:g} | "
+            f"{_cell(rounded(c.hopf_speed))} | {c.hopf_type or '-'} | "
+            f"{_cell(rounded(c.nonlinear_critical_speed))} | "
+            f"{_cell(rounded(c.flange_onset_speed))} | "
+            f"{_cells(c.fold_speeds)} | {_cells(c.period_doubling_speeds)} | "
+            f"{_cells(c.torus_speeds)} |")
+    return "\n".join(lines)
+
+
+# ----- map -----
+def map_summary(result: StabilityMap) -> str:
+    """The ranges of the map's critical speeds and the nominal point's."""
+    import numpy as np
+
+    linear = result.grid("linear")
+    found = linear[np.isfinite(linear)]
+    shape = " x ".join(f"{len(a.values)} {a.name}" for a in result.axes)
+    nominal = result.nominal.to_json()
+    lines = [f"{result.model} {result.contact} map over {shape}: linear critical speed "
+             + (f"{found.min():.2f} to {found.max():.2f} m/s" if found.size else "none found")
+             + f" ({linear.size - found.size} points without); nominal "
+             f"{nominal['linear_critical_speed_mps']} m/s"]
+    if result.nonlinear_method != "none":
+        nl = result.grid("nonlinear")
+        ok = nl[np.isfinite(nl)]
+        lines.append(f"  nonlinear ({result.nonlinear_method}): "
+                     + (f"{ok.min():.2f} to {ok.max():.2f} m/s" if ok.size else "none found")
+                     + f"; nominal {nominal.get('nonlinear_critical_speed_mps')} m/s")
+    if result.cache:
+        lines.append(f"  points kept in {result.cache} (a rerun of the same request resumes)")
+    return "\n".join(lines)
+
+
+def map_csv(result: StabilityMap) -> str:
+    """One row per grid point: the varied values, then the speeds (as in the JSON)."""
+    names = [a.name for a in result.axes]
+    keys = ["linear_critical_speed_mps", "hunting_frequency_hz"] + (
+        ["nonlinear_critical_speed_mps"] if result.nonlinear_method != "none" else [])
+    rows = []
+    for point in result.points:
+        data = point.to_json()
+        rows.append([point.values[n] for n in names] + [data.get(k) for k in keys])
+    return csv_text(names + keys, rows)
+
+
+# ----- analyze -----
+def analysis_lines(results: Sequence[RampAnalysis], lost: Sequence[str] = ()) -> str:
+    """One line per load of a ramp recording, then what the recording lost."""
+    lines = []
+    for r in results:
+        exceeded = ", ".join(f"{k} from {v:.2f} m/s" for k, v in
+                             r.limit_exceeded_speed.items() if v is not None) or "none"
+        crit = r.linear_critical_speed
+        lines.append(f"{r.model} {r.contact} {r.axle_load / 1000:g} kN: linear "
+                     f"{crit if crit is None else round(crit, 2)} m/s, nonlinear (down) "
+                     f"{r.nonlinear_critical_speed} m/s, onset (up) {r.onset_speed_up} m/s; "
+                     f"running-safety limits exceeded: {exceeded}")
+    lines += [f"  lost: {line}" for line in lost]
+    return "\n".join(lines)
+
+
+# ----- recordings (fields of recording.results' records) -----
+def info_text(info, run: str) -> str:
+    """What a recording holds (``recording.results.RecordingInfo``), for the terminal."""
+    import json
+
+    lines = [f"{run}: {info.message_count} messages over {info.duration:.3f} s, "
+             f"{'complete' if info.complete else 'INCOMPLETE'}"]
+    for name, topic in sorted(info.topics.items()):
+        lines.append(f"  {name:36} {topic['type']:40} {topic['count']:8d}")
+    conf = info.configuration
+    try:
+        cfg = json.loads(conf.get("configuration", "{}"))
+        if not isinstance(cfg, dict):
+            raise ValueError("not an object")
+    except ValueError:
+        lines.append("  configuration: stored, but not readable JSON")
+    else:
+        if cfg:
+            lines.append(f"  configuration: {cfg.get('model')} {cfg.get('contact')}, V = "
+                         f"{cfg.get('speed')} m/s, W_ext = {cfg.get('axle_load')} N, time "
+                         f"step {cfg.get('time_step')} s, track "
+                         f"{cfg.get('track_irregularity', 'none')} (hunting_ros "
+                         f"{conf.get('version', '?')})")
+    lines += [f"  lost: {line}" for line in info.lost]
+    if info.needs_repair:
+        lines.append(f"  this bag needs repair for other readers: hunting repair {run}")
+    return "\n".join(lines)
+
+
+def repair_text(result) -> str:
+    """What ``hunting repair`` wrote (``recording.results.Repair``)."""
+    lines = [f"wrote {result.out}: {result.messages} messages on {len(result.topics)} "
+             "topics, complete and indexed"]
+    lines += [f"  not recoverable: {line}" for line in result.lost]
+    return "\n".join(lines)
+
+
+def resimulation_text(result) -> str:
+    """How far a re-simulation is from the recording (``recording.results.Resimulation``)."""
+    return (f"re-simulated {result.samples} samples with {result.commands} commands: "
+            f"largest deviation |y| {result.max_abs_y_deviation:.3g} m, |psi| "
+            f"{result.max_abs_yaw_deviation:.3g} rad")
+
+
+# ----- params -----
+def params_table(entries) -> str:
+    """The parameter schema as a plain table (``model.schema.SCHEMA``)."""
+    from ..model.schema import yaml_value
+
+    lines = []
+    for s in entries:
+        allowed = (s.interval if s.kind in ("float", "int") else
+                   "|".join(s.choices) if s.kind == "choice" else s.kind)
+        lines.append(f"{s.name:30} {yaml_value(s.default):>12} {s.unit:10} {allowed:24} "
+                     f"{'run time' if s.runtime else '':8} {s.description}")
+    return "\n".join(lines)
+
+
+def params_json(entries) -> list[dict]:
+    """The parameter schema as JSON objects."""
+    return [{"name": s.name, "section": s.section, "kind": s.kind, "default": s.default,
+             "unit": s.unit, "description": s.description, "low": s.low, "high": s.high,
+             "low_open": s.low_open, "high_open": s.high_open, "choices": list(s.choices),
+             "runtime": s.runtime} for s in entries]

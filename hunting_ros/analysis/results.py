@@ -1,0 +1,367 @@
+"""
+The analysis results: frozen records with their JSON keys (DESIGN.md section 6).
+
+What ``critical-speed``, ``sweep``, ``continuation``, ``map``, ``paper-figures`` and
+``analyze`` compute is one of these; the algorithms build them, the reporter
+(``report.py``) and the plots read them, and ``from_json`` reads back what ``to_json``
+wrote (also JSON of earlier versions with the same keys). docs/ANALYSIS.md defines every
+quantity.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from ..model.records import Record, key
+
+
+@dataclass(frozen=True)
+class Case(Record):
+    """One model x contact x load combination."""
+
+    model: str = key("model")
+    contact: str = key("contact")
+    axle_load: float = key("axle_load_n")  # [N]
+
+    @property
+    def label(self) -> str:
+        """Short label for plots: '3dof dcc 18 kN'."""
+        return f"{self.model} {self.contact} {self.axle_load / 1000:g} kN"
+
+
+def _coefficients_json(values: tuple[float, float, float, float]) -> dict:
+    f11, f12, f22, f33 = values
+    return {"f11_n": f11, "f12_nm": f12, "f22_nm2": f22, "f33_n": f33}
+
+
+def _coefficients_value(data: dict) -> tuple[float, float, float, float]:
+    return (data["f11_n"], data["f12_nm"], data["f22_nm2"], data["f33_n"])
+
+
+@dataclass(frozen=True)
+class CriticalSpeed(Record):
+    """Linear (Hopf) critical speed of one case (``hunting critical-speed``)."""
+
+    model: str = key("model")
+    contact: str = key("contact")
+    axle_load: float = key("axle_load_n")  # [N]
+    speed: float | None = key("linear_critical_speed_mps", digits=4)  # None: stable
+    frequency: float | None = key("hunting_frequency_hz", digits=4)  # at the speed [Hz]
+    # f11, f12, f22, f33 at the centre [N, N m, N m^2, N]
+    creep_coefficients: tuple[float, float, float, float] = key(
+        "creep_coefficients", encode=_coefficients_json, decode=_coefficients_value)
+    success: bool = True
+    message: str = "ok"
+
+
+@dataclass(frozen=True)
+class SweepPoint(Record):
+    """One simulated point of a brute-force sweep and its steady state.
+
+    ``steady`` is one of steady.STEADY_STATES, "failed" (the state stopped being finite),
+    or "unsettled": two or more Poincare peaks that the cycle's Floquet multipliers show to
+    be a slow transient, not a period doubling (docs/ANALYSIS.md).
+    """
+
+    speed: float = key("speed_mps")
+    branch: str = key("branch")  # small | large (the initial disturbance)
+    max_abs_y: float | None = key("max_abs_y_m")  # steady amplitude [m]
+    max_abs_psi: float | None = key("max_abs_psi_rad")
+    y_peaks: tuple[float, ...] = key("y_peaks_m")  # distinct Poincare peaks [m]
+    frequency: float | None = key("frequency_hz")  # of the analysed window [Hz]
+    flange_contact: bool | None = key("flange_contact")
+    steady: str = key("steady")
+    hunting: bool = key("hunting")
+    simulated: float = key("simulated_s")  # simulated time including extensions [s]
+
+
+@dataclass(frozen=True)
+class RampRun(Record):
+    """The one-run (GENSYS) deceleration of a case: its envelope against speed."""
+
+    speeds: tuple[float, ...] = key("speeds_mps")
+    envelope: tuple[float, ...] = key("envelope_m")  # 1 s windows
+    collapse_speed: float | None = key("collapse_speed_mps")
+    forced_envelope: float = key("forced_envelope_m")  # noise floor (0 on a perfect track)
+    hunting_at_start: bool = key("hunting_at_start")
+
+
+@dataclass(frozen=True)
+class Portrait:
+    """A trajectory for a phase portrait (seed Fig. 13)."""
+
+    y: np.ndarray  # [m]
+    vy: np.ndarray  # [m/s]
+    yaw: np.ndarray  # [rad]
+    vyaw: np.ndarray  # [rad/s]
+    delta: float  # flange clearance [m]
+
+
+@dataclass(frozen=True)
+class CaseResult(Record):
+    """Everything a sweep found for one case (a JSON object of ``hunting sweep``)."""
+
+    case: Case
+    points: tuple[SweepPoint, ...] = key("points", item=SweepPoint, default=())
+    linear_critical_speed: float | None = key("linear_critical_speed_mps", digits=4,
+                                              default=None)
+    nonlinear_critical_speed: float | None = key("nonlinear_critical_speed_mps", digits=4,
+                                                 default=None)
+    nonlinear_critical_speed_ramp: float | None = key("nonlinear_critical_speed_ramp_mps",
+                                                      digits=4, default=None)
+    sweep_onset_speed: float | None = key("sweep_onset_speed_mps", digits=4, default=None)
+    flange_onset_speed: float | None = key("flange_onset_speed_mps", digits=4, default=None)
+    hopf_type: str | None = key("hopf_type", default=None)
+    period_doubling_speed: float | None = key("period_doubling_speed_mps", digits=4,
+                                              default=None)
+    hunting_frequency: float | None = None  # linear, at the critical speed [Hz]
+    ramp: RampRun | None = None
+    refined: tuple[SweepPoint, ...] = ()  # extra points inside the grid's brackets
+
+    def to_json(self) -> dict:
+        """DESIGN.md section 6 keys: the case's, then the speeds, then the points."""
+        return {**self.case.to_json(), **super().to_json()}
+
+    @classmethod
+    def from_json(cls, data, **extra):
+        """The result of a ``hunting sweep --json`` object (points only, no ramp)."""
+        return super().from_json(data, case=Case.from_json(data), **extra)
+
+    def all_points(self, branch: str | None = None) -> list[SweepPoint]:
+        """Grid and refined points (of one branch), by speed."""
+        return sorted((p for p in self.points + self.refined
+                       if branch is None or p.branch == branch), key=lambda p: p.speed)
+
+    @property
+    def unsettled_doubling_speeds(self) -> tuple[float, ...]:
+        """Speeds of the points whose peaks looked like a period doubling but were a slow
+        transient (Floquet check), in order.
+        """
+        return tuple(sorted({p.speed for p in self.points if p.steady == "unsettled"}))
+
+
+def _complex_pairs(values) -> list[list[float]]:
+    return [[float(m.real), float(m.imag)] for m in values]
+
+
+def _complex_array(pairs) -> np.ndarray:
+    return np.array([complex(re, im) for re, im in pairs], dtype=complex)
+
+
+def _complex_pair(value: complex) -> list[float]:
+    return [float(value.real), float(value.imag)]
+
+
+@dataclass(frozen=True)
+class CyclePoint(Record):
+    """One periodic orbit of a continuation branch."""
+
+    speed: float = key("speed_mps")  # [m/s]
+    period: float = key("period_s")  # [s]
+    frequency: float = key("frequency_hz")  # 1 / period [Hz]
+    amplitude_y: float = key("amplitude_y_m")  # max |y| over the orbit [m]
+    amplitude_yaw: float = key("amplitude_yaw_rad")  # max |psi| over the orbit [rad]
+    # non-trivial Floquet multipliers (complex)
+    multipliers: np.ndarray = key("multipliers", encode=_complex_pairs, decode=_complex_array)
+    trivial: complex = key("trivial_multiplier", encode=_complex_pair,
+                           decode=lambda v: complex(*v))  # the one along the flow, ideally 1
+    stable_flag: bool = key("stable", default=None)  # as written (derived from multipliers)
+    flange: bool = key("flange_contact", default=False)  # max |y| > delta
+    state: np.ndarray | None = None  # reduced state at the section (y_dot = 0)
+    tangent: np.ndarray | None = None  # of the branch at this point (scaled units)
+
+    @property
+    def stable(self) -> bool:
+        """All non-trivial multipliers inside the unit circle."""
+        return bool(np.all(np.abs(self.multipliers) < 1.0))
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "stable_flag", self.stable)
+
+    @property
+    def largest_multiplier(self) -> float:
+        """Modulus of the largest non-trivial multiplier."""
+        return float(np.max(np.abs(self.multipliers))) if len(self.multipliers) else 0.0
+
+
+@dataclass(frozen=True)
+class SpecialPoint(Record):
+    """A bifurcation (or the flange onset) located on a branch."""
+
+    kind: str = key("kind")  # hopf, fold, period_doubling, torus, flange_onset
+    speed: float = key("speed_mps", digits=4)  # [m/s]
+    period: float = key("period_s")  # [s]
+    amplitude_y: float = key("amplitude_y_m")  # [m]
+    beside_stable: bool = key("beside_stable", default=True)  # a stable cycle beside it
+
+
+@dataclass(frozen=True)
+class Branch(Record):
+    """A followed branch of limit cycles."""
+
+    label: str = key("label")
+    period_multiple: int = key("period_multiple")  # 1: from the Hopf point; 2: doubled
+    success: bool = key("success")
+    message: str = key("message")
+    specials: tuple[SpecialPoint, ...] = key("special_points", item=SpecialPoint)
+    points: tuple[CyclePoint, ...] = key("points", item=CyclePoint)
+
+
+@dataclass(frozen=True)
+class ContinuationCase(Record):
+    """The followed branches of one case and the speeds read off them
+    (a JSON object of ``hunting continuation``).
+    """
+
+    model: str = key("model")
+    contact: str = key("contact")
+    axle_load: float = key("axle_load_n")
+    creep_law: str = key("creep_law", default="linear")
+    friction_coefficient: float | None = key("friction_coefficient", default=None)
+    speed_min: float = key("speed_min_mps", default=None)
+    speed_max: float = key("speed_max_mps", default=None)
+    time_step: float = key("time_step_s", default=None)
+    linear_critical_speed: float | None = key("linear_critical_speed_mps", digits=4,
+                                              default=None)
+    hopf_speed: float | None = key("hopf_speed_mps", digits=4, default=None)
+    hopf_type: str | None = key("hopf_type", default=None)
+    nonlinear_critical_speed: float | None = key("nonlinear_critical_speed_mps", digits=4,
+                                                 default=None)
+    flange_onset_speed: float | None = key("flange_onset_speed_mps", digits=4, default=None)
+    fold_speeds: tuple[float, ...] = key("fold_speeds_mps", default=())
+    period_doubling_speeds: tuple[float, ...] = key("period_doubling_speeds_mps", default=())
+    torus_speeds: tuple[float, ...] = key("torus_speeds_mps", default=())
+    branches: tuple[Branch, ...] = key("branches", item=Branch, default=())
+
+    @property
+    def case(self) -> Case:
+        """The model x contact x load."""
+        return Case(self.model, self.contact, self.axle_load)
+
+    @property
+    def label(self) -> str:
+        """Short label: '3dof dcc 18 kN'."""
+        return self.case.label
+
+    @property
+    def success(self) -> bool:
+        """Whether the main branch was followed."""
+        return bool(self.branches and self.branches[0].success)
+
+
+@dataclass(frozen=True)
+class SweepWithContinuation(Record):
+    """``sweep --method both``: a sweep's case with the continuation of the same case."""
+
+    sweep: CaseResult
+    continuation: ContinuationCase = key("continuation", item=ContinuationCase)
+
+    def to_json(self) -> dict:
+        """The sweep's object with its continuation under ``continuation``."""
+        return {**self.sweep.to_json(), **super().to_json()}
+
+    @classmethod
+    def from_json(cls, data, **extra):
+        """Both halves of a ``sweep --method both`` object."""
+        return super().from_json(data, sweep=CaseResult.from_json(data), **extra)
+
+
+@dataclass(frozen=True)
+class Axis(Record):
+    """One varied parameter of a map and its values."""
+
+    name: str = key("name")
+    unit: str = key("unit")
+    values: tuple[float, ...] = key("values")
+
+
+@dataclass(frozen=True)
+class MapPoint(Record):
+    """The critical speeds at one grid point of a map (``values``: parameter -> value)."""
+
+    values: dict = key("values")
+    linear_critical_speed: float | None = key("linear_critical_speed_mps", digits=4)
+    hunting_frequency: float | None = key("hunting_frequency_hz", digits=4)
+    message: str = key("message")
+    method: str = "none"  # the nonlinear method: none | ramp | continuation
+    nonlinear_critical_speed: float | None = key(
+        "nonlinear_critical_speed_mps", digits=4, default=None,
+        present=lambda p: p.method != "none")
+    hopf_type: str | None = key("hopf_type", default=None,
+                                present=lambda p: p.method == "continuation")
+
+    @classmethod
+    def from_json(cls, data, **extra):
+        """A point of a map's JSON (or its cache); the method from the keys present."""
+        method = ("continuation" if "hopf_type" in data else
+                  "ramp" if "nonlinear_critical_speed_mps" in data else "none")
+        return super().from_json(data, **{"method": method, **extra})
+
+
+@dataclass(frozen=True)
+class StabilityMap(Record):
+    """Critical speeds over a grid of one or two parameters (``hunting map``)."""
+
+    model: str = key("model")
+    contact: str = key("contact")
+    nonlinear_method: str = key("nonlinear_method")
+    speed_min: float = key("speed_min_mps")
+    speed_max: float = key("speed_max_mps")
+    axes: tuple[Axis, ...] = key("axes", item=Axis)
+    nominal: MapPoint = key("nominal", item=MapPoint)  # the config without the grid
+    points: tuple[MapPoint, ...] = key("points", item=MapPoint)  # first axis slowest
+    cache: str | None = key("cache", default=None)
+    request: str = key("request", default="")
+
+    def grid(self, what: str = "linear") -> np.ndarray:
+        """The linear (or ``nonlinear``) critical speed over the axes (NaN: none)."""
+        attr = "nonlinear_critical_speed" if what == "nonlinear" else "linear_critical_speed"
+        values = [np.nan if getattr(p, attr) is None else getattr(p, attr) for p in self.points]
+        return np.array(values, dtype=float).reshape([len(a.values) for a in self.axes])
+
+
+@dataclass(frozen=True)
+class RampPoint(Record):
+    """One 1 s window of a ramp recording."""
+
+    speed: float = key("speed_mps")  # mean over the window [m/s]
+    branch: str = key("branch")  # up | down | hold
+    max_abs_y: float = key("max_abs_y_m")
+    frequency: float | None = key("frequency_hz")
+    flange_contact: bool = key("flange_contact")
+    time: float = key("time_s")  # window start [s]
+    y_over_q_max: float | None = key("y_over_q_max", default=None)
+    track_shift_force_max: float | None = key("track_shift_force_max_n", default=None)
+    instability_rms_max: float | None = key("instability_rms_max_n", default=None)
+
+
+def _exceeded(limit: str):
+    return key(f"{limit}_limit_exceeded_speed_mps", default=None)
+
+
+@dataclass(frozen=True)
+class RampAnalysis(Record):
+    """One constant-load stretch of a ramp recording (``hunting analyze``)."""
+
+    model: str = key("model")
+    contact: str = key("contact")
+    axle_load: float = key("axle_load_n")
+    linear_critical_speed: float | None = key("linear_critical_speed_mps")
+    nonlinear_critical_speed: float | None = key("nonlinear_critical_speed_mps")
+    onset_speed_up: float | None = key("hunting_onset_speed_up_mps")
+    # first speed on the way up at which each running-safety quantity exceeds its limit
+    instability_exceeded: float | None = _exceeded("instability")
+    y_over_q_exceeded: float | None = _exceeded("y_over_q")
+    track_shift_force_exceeded: float | None = _exceeded("track_shift_force")
+    points: tuple[RampPoint, ...] = key("points", item=RampPoint, default=())
+    limits: Any = None  # the running-safety limits at this load (model.safety.Limits)
+
+    @property
+    def limit_exceeded_speed(self) -> dict[str, float | None]:
+        """Running-safety quantity -> first speed on the way up above its limit."""
+        return {"y_over_q": self.y_over_q_exceeded,
+                "track_shift_force": self.track_shift_force_exceeded,
+                "instability_rms": self.instability_exceeded}

@@ -1,0 +1,43 @@
+"""``hunting critical-speed``: the linear (Hopf) critical speed from the eigenvalues."""
+
+from __future__ import annotations
+
+import argparse
+
+from .common import add_config, add_model, add_outputs, config_of, parameter, say, write_json
+
+NAME = "critical-speed"
+HELP = "linear (Hopf) critical speed from the eigenvalues"
+DESCRIPTION = ("Speed at which the real part of the hunting eigenvalue of the model "
+               "linearised about the centred equilibrium crosses zero (to 0.01 m/s).")
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """The verb's flags."""
+    add_model(parser)
+    parser.add_argument("--axle-load", type=parameter("axle_load"), default=0.0, metavar="N",
+                        help="external vertical axle load [N] (default 0)")
+    add_config(parser)
+    add_outputs(parser, json_help="write the result as JSON")
+    parser.add_argument("--table", action="store_true",
+                        help="every model x contact x axle load 0, 18, 120 kN (the README "
+                        "table, Markdown); ignores --model, --contact, --axle-load")
+
+
+def run(args: argparse.Namespace) -> int:
+    """Compute, then print the line (or table) and write the JSON."""
+    from ..analysis.critical_speed import critical_speed_table, linear_critical_speed
+    from ..analysis.report import critical_speed_line, critical_speed_markdown
+
+    if args.table:
+        rows = critical_speed_table(config_of(args))
+        if not args.json:
+            say(args, critical_speed_markdown(rows))
+        write_json(args, [r.to_json() for r in rows])
+        return 0 if all(r.success for r in rows) else 1
+    config = config_of(args, model=args.model, contact=args.contact, axle_load=args.axle_load)
+    result = linear_critical_speed(config, args.axle_load)
+    if not args.json:
+        say(args, critical_speed_line(result))
+    write_json(args, result.to_json())
+    return 0 if result.success else 1

@@ -1,0 +1,136 @@
+"""The CLI writes what main wrote before issue 19 (test/fixtures, made by make_fixtures.py
+on 2507d19): JSON and CSV equal to the last printed digit, text equal, exit statuses equal;
+and JSON written then loads with each result's ``from_json`` and writes back unchanged.
+
+The one intended difference: a sweep point's ``frequency_hz`` is now read on the analysed
+(settled) window only (issue 19), so it is left out of the comparison of sweep points.
+"""
+
+import contextlib
+import io
+import json
+from pathlib import Path
+
+import pytest
+
+from hunting_ros.analysis.results import (
+    CaseResult,
+    ContinuationCase,
+    CriticalSpeed,
+    StabilityMap,
+)
+from hunting_ros.cli import main
+from hunting_ros.recording.results import RecordingInfo, Resimulation
+
+HERE = Path(__file__).resolve().parent / "fixtures"
+CHANGED = {"frequency_hz"}  # keys of sweep points the issue changes on purpose
+
+# case -> argv as in make_fixtures.py (FILE.x: the case's output file, RUN: the recording)
+CASES = {
+    "critical_speed": ["critical-speed", "--model", "3dof", "--contact", "dcc",
+                       "--axle-load", "18000", "--json"],
+    "critical_speed_table": ["critical-speed", "--table", "--json"],
+    "sweep": ["sweep", "--model", "2dof,3dof", "--contact", "scc", "--axle-loads", "0",
+              "--speed-min", "45", "--speed-max", "49", "--speed-step", "2",
+              "--duration", "8", "--jobs", "1", "--no-progress",
+              "--json", "FILE.json", "--csv", "FILE.csv"],
+    "continuation": ["continuation", "--model", "2dof", "--contact", "scc",
+                     "--axle-loads", "0", "--speed-min", "50", "--speed-max", "56",
+                     "--no-progress", "--json", "FILE.json", "--csv", "FILE.csv"],
+    "map": ["map", "--model", "2dof", "--contact", "dcc", "--vary", "lam=0.1:0.3:3",
+            "--vary", "axle_load=0,18000", "--no-cache", "--jobs", "1", "--no-progress",
+            "--json", "FILE.json", "--csv", "FILE.csv"],
+    "info": ["info", "RUN", "--json"],
+    "resim": ["resim", "RUN", "--json"],
+}
+LOADERS = {"critical_speed": CriticalSpeed, "critical_speed_table": CriticalSpeed,
+           "sweep": CaseResult, "continuation": ContinuationCase, "map": StabilityMap,
+           "info": RecordingInfo, "resim": Resimulation}
+
+
+def _without(data, keys):
+    """``data`` with ``keys`` removed from every object inside it."""
+    if isinstance(data, dict):
+        return {k: _without(v, keys) for k, v in data.items() if k not in keys}
+    if isinstance(data, list):
+        return [_without(v, keys) for v in data]
+    return data
+
+
+def _csv_without(text: str, column: str) -> list[list[str]]:
+    import csv
+
+    rows = list(csv.reader(io.StringIO(text)))
+    if column in rows[0]:
+        k = rows[0].index(column)
+        rows = [r[:k] + r[k + 1:] for r in rows]
+    return rows
+
+
+def _run(case: str, tmp_path: Path) -> tuple[int, str]:
+    argv = [str(tmp_path / ("out." + a[5:])) if a.startswith("FILE.") else
+            str(HERE / "run") if a == "RUN" else a for a in CASES[case]]
+    text = io.StringIO()
+    with contextlib.redirect_stdout(text):
+        status = main(argv)
+    return status, text.getvalue()
+
+
+@pytest.mark.parametrize("case", list(CASES))
+def test_cli_writes_what_main_wrote(case, tmp_path):
+    """Exit status, standard output and every --json / --csv file as the fixture."""
+    want = HERE / case
+    status, stdout = _run(case, tmp_path)
+    assert status == int((want / "status.txt").read_text())
+    skip = CHANGED if case == "sweep" else set()
+    old_out = (want / "stdout.txt").read_text()
+    if "--json" in CASES[case] and "FILE.json" not in CASES[case]:  # JSON on stdout
+        assert json.loads(stdout) == json.loads(old_out)
+    else:
+        assert stdout == old_out
+    for name in ("out.json", "out.csv"):
+        if not (want / name).exists():
+            continue
+        new, old = (tmp_path / name).read_text(), (want / name).read_text()
+        if name.endswith(".json"):
+            assert _without(json.loads(new), skip) == _without(json.loads(old), skip)
+        elif skip:
+            assert _csv_without(new, "frequency_hz") == _csv_without(old, "frequency_hz")
+        else:
+            assert new == old
+
+
+@pytest.mark.parametrize("case", list(CASES))
+def test_json_of_main_loads_and_writes_back(case):
+    """JSON the pre-refactor main wrote reads with ``from_json``; ``to_json`` gives it back."""
+    want = HERE / case
+    path = want / "out.json"
+    data = json.loads(path.read_text() if path.exists() else (want / "stdout.txt").read_text())
+    loader = LOADERS[case]
+    items = data if isinstance(data, list) else [data]
+    back = [loader.from_json(item).to_json() for item in items]
+    assert (back if isinstance(data, list) else back[0]) == data
+
+
+def test_paper_figures_tables_as_main_wrote(tmp_path):
+    """paper_figures with the fixture's speeds: critical_speeds.json equal; sweep.json equal
+    but for the frequencies; critical_speeds.md equal row by row but for its header, which
+    now names each column's method.
+    """
+    from hunting_ros.analysis.paper import paper_figures
+
+    args = json.loads((HERE / "paper_figures" / "args.json").read_text())
+    paper_figures(tmp_path, jobs=1, duration=args["duration"], speeds=args["speeds"])
+    old = HERE / "paper_figures"
+    assert json.loads((tmp_path / "critical_speeds.json").read_text()) == json.loads(
+        (old / "critical_speeds.json").read_text())
+    assert _without(json.loads((tmp_path / "sweep.json").read_text()), CHANGED) == _without(
+        json.loads((old / "sweep.json").read_text()), CHANGED)
+    new_rows = (tmp_path / "critical_speeds.md").read_text().splitlines()
+    old_rows = (old / "critical_speeds.md").read_text().splitlines()
+    assert new_rows[1:] == old_rows[1:] and new_rows[0] != old_rows[0]
+    assert "brute force" in new_rows[0] and "Floquet" in new_rows[0]
+    for item in json.loads((old / "sweep.json").read_text()):
+        assert CaseResult.from_json(item).to_json() == item
+    for item in json.loads((old / "critical_speeds.json").read_text()):  # no points
+        assert _without(CaseResult.from_json(item).to_json(), {"points"}) == item
