@@ -28,7 +28,7 @@ from sensor_msgs.msg import JointState  # noqa: E402
 from hunting_ros.recording.runs import load_run  # noqa: E402
 from hunting_ros.recording.writer import FLUSH_INTERVAL  # noqa: E402
 from hunting_ros.ros.inprocess import Probe, make_executor, ros_context, spin_until  # noqa: E402
-from hunting_ros.ros.sim_node import RELIABLE_10  # noqa: E402
+from hunting_ros.ros.qos import RELIABLE as RELIABLE_10  # noqa: E402
 
 
 def _stamp_ns(msg) -> int:

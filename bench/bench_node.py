@@ -17,7 +17,10 @@ os.environ.setdefault("ROS_DOMAIN_ID", str(random.randint(101, 200)))
 os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
 
 from hunting_ros.ros.inprocess import Probe, make_executor, overrides, ros_context, spin_until  # noqa: E402
-from hunting_ros.ros.sim_node import OUTPUT_TOPICS, SimNode  # noqa: E402
+from hunting_ros.ros.qos import subscriber_view  # noqa: E402
+from hunting_ros.ros.sim_node import SimNode  # noqa: E402
+
+OUTPUT_TOPICS = subscriber_view()  # the published topics of the topic table
 
 CASES = [("3dof", "dcc"), ("2dof", "scc")]
 

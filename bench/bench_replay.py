@@ -27,7 +27,8 @@ from std_msgs.msg import Float64  # noqa: E402
 
 from hunting_ros.recording.reader import read_bag  # noqa: E402
 from hunting_ros.ros.inprocess import make_executor, overrides, ros_context, spin_until  # noqa: E402
-from hunting_ros.ros.sim_node import RELIABLE_10, SimNode  # noqa: E402
+from hunting_ros.ros.qos import RELIABLE as RELIABLE_10  # noqa: E402
+from hunting_ros.ros.sim_node import SimNode  # noqa: E402
 
 TOPIC = "/lateral_displacement"
 

@@ -465,3 +465,17 @@ def test_a_torus_bifurcation_is_located_where_the_pair_leaves_the_unit_circle():
     (torus,) = [s for s in branch.specials if s.kind == "torus"]
     assert abs(torus.speed) < 0.002, torus
     assert all(p.stable == (p.speed < 0) for p in branch.points if abs(p.speed) > 0.003)
+
+
+@pytest.mark.parametrize("c,verdict", [(3.2, "period_doubling"), (2.6, "slow transient")])
+def test_the_sweeps_floquet_check_tells_a_doubling_from_a_transient(c, verdict):
+    """The sweep's check of two Poincare peaks (sweep.floquet_verdict) on the Rossler
+    cascade: beyond the first doubling (c = 3.2, period-2 attractor) the period-1 cycle
+    has a multiplier below -1; before it (c = 2.6) it has none.
+    """
+    from hunting_ros.analysis.sweep import floquet_verdict
+
+    flow = Rossler()
+    _, state = flow.section_values(c, transient=600.0, crossings=2)
+    cont = Continuation(None, c, c, flow=flow)
+    assert floquet_verdict(cont, state, 5.9, c) == verdict

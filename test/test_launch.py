@@ -13,7 +13,9 @@ from pathlib import Path
 import pytest
 
 from hunting_ros.model.schema import BY_NAME
-from hunting_ros.ros.sim_node import OUTPUT_TOPICS
+from hunting_ros.ros.qos import subscriber_view
+
+OUTPUT_TOPICS = subscriber_view()  # the published topics of the topic table
 
 ROOT = Path(__file__).resolve().parents[1]
 

@@ -18,7 +18,8 @@ from hunting_ros.cli import main as cli
 from hunting_ros.recording.reader import decoded, info, read_bag
 from hunting_ros.recording.runs import load_run, resimulate
 from hunting_ros.recording.writer import FLUSH_INTERVAL
-from hunting_ros.ros.sim_node import RELIABLE_10, SimNode
+from hunting_ros.ros.qos import RELIABLE as RELIABLE_10
+from hunting_ros.ros.sim_node import SimNode
 
 from rosutil import Probe, make_executor, overrides, ros_context, wait_for
 

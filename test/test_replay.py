@@ -12,8 +12,9 @@ from rclpy.parameter import Parameter
 from std_msgs.msg import Float64
 
 from hunting_ros.recording.reader import read_bag
+from hunting_ros.ros.qos import RELIABLE as RELIABLE_10
 from hunting_ros.ros.replay_node import ReplayNode
-from hunting_ros.ros.sim_node import RELIABLE_10, SimNode
+from hunting_ros.ros.sim_node import SimNode
 
 from rosutil import make_executor, overrides, ros_context, wait_for
 

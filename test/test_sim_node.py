@@ -16,10 +16,13 @@ from visualization_msgs.msg import Marker, MarkerArray
 
 from hunting_ros.model.params import Config, to_flat
 from hunting_ros.model.schema import RUNTIME
-from hunting_ros.ros.sim_node import OUTPUT_TOPICS as TOPICS
-from hunting_ros.ros.sim_node import RELIABLE_10, SimNode
+from hunting_ros.ros.qos import RELIABLE as RELIABLE_10
+from hunting_ros.ros.qos import subscriber_view
+from hunting_ros.ros.sim_node import SimNode
 
 from rosutil import LATCHED, Probe, make_executor, overrides, ros_context, wait_for
+
+TOPICS = subscriber_view()  # the published topics of the topic table
 
 
 def _stamp(msg) -> int:

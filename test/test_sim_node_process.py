@@ -12,7 +12,7 @@ from rclpy.parameter import Parameter
 from rclpy.parameter_client import AsyncParameterClient
 from std_msgs.msg import Float64
 
-from hunting_ros.ros.sim_node import RELIABLE_10
+from hunting_ros.ros.qos import RELIABLE as RELIABLE_10
 
 from rosutil import Probe, make_executor, ros_context, wait_for
 

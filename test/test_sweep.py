@@ -182,3 +182,51 @@ def test_lanes_equal_single_runs_bit_for_bit(model, contact):
     case = Case(model, contact, 0.0)
     together = run_points(FLAT, case, speeds, "large", 6.0, threads=0)
     assert together == [run_point(FLAT, case, v, "large", 6.0) for v in speeds]
+
+
+def test_frequency_of_a_settled_cycle_does_not_depend_on_the_disturbance():
+    """2DOF SCC, 0 kN, 50-60 m/s: where the small- and large-disturbance runs end on the
+    same cycle (amplitudes within 0.1 %), they give its frequency within 0.1 % of each
+    other and within 0.2 % of the continuation's cycle at the same speed (before issue 19:
+    2.272 against 2.237 Hz at 55 m/s, the small run's frequency taken partly on its growth).
+    """
+    from hunting_ros.analysis.continuation import continue_case
+
+    result = sweep([CASE], speed_grid(50.0, 60.0, 1.0), 30.0, jobs=2, ramp=False,
+                   refine=False)[0]  # the issue's runs: 30 s
+    main_branch = continue_case(load_config(model="2dof", contact="scc",
+                                            track_irregularity="none"), 30.0, 61.0)[0]
+    cycle_speeds = [p.speed for p in main_branch.points]
+    cycle_frequencies = [p.frequency for p in main_branch.points]
+    compared = 0
+    for speed in sorted({p.speed for p in result.points}):
+        small, large = (next(p for p in result.points if p.speed == speed and p.branch == b)
+                        for b in ("small", "large"))
+        if not (small.hunting and large.hunting
+                and small.max_abs_y == pytest.approx(large.max_abs_y, rel=1e-3)):
+            continue
+        assert small.frequency == pytest.approx(large.frequency, rel=1e-3), speed
+        cycle = np.interp(speed, cycle_speeds, cycle_frequencies)
+        for point in (small, large):
+            assert point.frequency == pytest.approx(cycle, rel=2e-3), (speed, point.branch)
+        compared += 1
+    assert compared >= 8
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("model,contact,load,speed", [
+    ("2dof", "dcc", 120000.0, 48.0), ("3dof", "scc", 18000.0, 54.0)])
+def test_two_peaks_on_a_stable_period_one_cycle_are_no_period_doubling(model, contact, load,
+                                                                       speed):
+    """paper-figures' false period doublings (before issue 19): at these speeds a run's
+    Poincare peaks still spread (a slow transient; continuation finds the period-1 cycle
+    stable there, test_continuation.py); the sweep calls such a point "unsettled" and
+    reports no period doubling for the case.
+    """
+    config = Config().replace(track_irregularity="none", time_step=0.001)  # paper-figures'
+    result = sweep([Case(model, contact, load)], [speed - 1.0, speed, speed + 1.0], 20.0,
+                   config, jobs=2, ramp=False, refine=False)[0]
+    assert result.period_doubling_speed is None
+    assert speed in result.unsettled_doubling_speeds
+    for point in result.points:
+        assert not (point.steady == "settled" and len(point.y_peaks) >= 2), point

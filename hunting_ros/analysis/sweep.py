@@ -152,22 +152,30 @@ def _point_result(config: Config, speed: float, branch: str, run: Trace, st,
 def doubling_verdict(config: Config, speed: float, state: np.ndarray,
                      period: float) -> str:
     """Whether a settled run with two or more Poincare peaks has doubled its period, by
-    the Floquet multipliers of the period-1 cycle through its final ``state``:
-    "period_doubling" if that cycle is unstable through a real multiplier below -1, "slow
-    transient" if it is stable (the peaks are a mode still decaying), "not converged" if
-    no period-1 cycle was found near the run (or the track is not the seed's perfect one,
-    where there is no periodic orbit to shoot for).
+    :func:`floquet_verdict` on the period-1 cycle through its final full ``state``; "not
+    converged" on a track other than the seed's perfect one, which has no periodic orbit.
     """
     if config.track.track_irregularity != "none":
         return "not converged"
     from .continuation import Continuation  # shooting: continuation's own corrector
 
     cont = Continuation(config, speed, speed)
-    u = cont.flow.reduce(state)
-    orbit = cont.flow.orbit(u, period, speed, samples=200)
-    vy = orbit[:, cont.flow.vy]
+    return floquet_verdict(cont, cont.flow.reduce(state), period, speed)
+
+
+def floquet_verdict(cont, u: np.ndarray, period: float, speed: float) -> str:
+    """The period-1 cycle nearest the state ``u`` of a run (``period`` its guess), solved
+    at fixed ``speed`` by ``cont`` (a ``continuation.Continuation`` on any flow):
+    "period_doubling" if the cycle is unstable through a real Floquet multiplier below -1
+    (the run's two peaks are a period-2 motion), "slow transient" if it has none (the peaks
+    are a mode still decaying, or growing slowly onto the cycle), "not converged" if no
+    period-1 cycle was found.
+    """
+    flow = cont.flow
+    orbit = flow.orbit(u, period, speed, samples=200)
+    vy = orbit[:, flow.vy]
     cross = np.nonzero((vy[:-1] > 0.0) & (vy[1:] <= 0.0))[0]
-    start = orbit[cross[0] + 1] if cross.size else orbit[int(np.argmax(orbit[:, cont.flow.y]))]
+    start = orbit[cross[0] + 1] if cross.size else orbit[int(np.argmax(orbit[:, flow.y]))]
     point = cont.start_from(start, period, speed)
     if point is None:
         return "not converged"

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+from dataclasses import replace
 
 from .common import add_outputs, add_set, say, write_json
 
@@ -26,7 +27,7 @@ def run(args: argparse.Namespace) -> int:
 
     loaded = load_run(args.run)
     if args.set:
-        loaded.config = loaded.config.replace(**dict(args.set))
+        loaded = replace(loaded, config=loaded.config.replace(**dict(args.set)))
     result = resimulate(loaded)
     if not args.json:
         say(args, resimulation_text(result))

@@ -193,3 +193,80 @@ def evaluate(distance, y_left, y_right, q_left, q_right, sample_dt: float, limit
             "track_shift_force": np.array([s.track_shift_force for s in samples]),
             "track_shift_force_2m": np.array([s.track_shift_force_2m for s in samples]),
             "instability_rms": np.array([s.instability_rms for s in samples])}
+
+
+class SafetyMonitor:
+    """The running-safety policy of a live run: :class:`RunningSafety` kept at the
+    operating point (its limits and Q0 follow the axle load, its band the linear hunting
+    frequency as the speed changes) and the decision to hold the run on derailment.
+
+    :param config: the run's configuration (its safety section)
+    :param sample_dt: time between samples [s]
+    :param speed, axle_load: the operating point at the start [m/s, N]
+    """
+
+    FREQUENCY_STEP = 0.05  # [Hz] the band is re-centred when f0 moved more than this
+
+    def __init__(self, config, sample_dt: float, speed: float, axle_load: float) -> None:
+        self.config = config
+        self._last_frequency = 2.0  # [Hz] where no oscillatory mode exists at the start
+        self.safety = RunningSafety(sample_dt, Limits.of(config, axle_load),
+                                    self._frequency(speed, axle_load),
+                                    self.static_wheel_load(axle_load))
+
+    def static_wheel_load(self, axle_load: float) -> float:
+        """Q0 = (m g + W_ext) / 2 [N]."""
+        ws = self.config.wheelset
+        return 0.5 * (ws.m * ws.g + axle_load)
+
+    def _frequency(self, speed: float, axle_load: float) -> float:
+        """f0 of the instability band: the parameter, or the linear hunting frequency."""
+        from .linear import hunting_mode
+
+        fixed = self.config.safety.instability_frequency
+        if fixed > 0.0:
+            return fixed
+        try:
+            self._last_frequency = hunting_mode(self.config, speed, axle_load).frequency
+        except ValueError:  # no oscillatory mode (very low speed): the last one holds
+            pass
+        return self._last_frequency
+
+    @property
+    def limits(self) -> Limits:
+        """The limits in force."""
+        return self.safety.limits
+
+    @property
+    def frequency(self) -> float:
+        """The band's centre in force [Hz]."""
+        return self.safety.frequency
+
+    def operating_point(self, speed: float, axle_load: float, load_changed: bool) -> None:
+        """Follow a new speed or load: limits and Q0 at the load, the band near f0."""
+        if load_changed:
+            self.safety.set_limits(Limits.of(self.config, axle_load),
+                                   self.static_wheel_load(axle_load))
+        f0 = self._frequency(speed, axle_load)
+        if abs(f0 - self.safety.frequency) > self.FREQUENCY_STEP:  # moves slowly with V
+            self.safety.set_frequency(f0)
+
+    def update(self, snap) -> SafetySample:
+        """Take the wheel forces of a ``outputs.Snapshot``."""
+        return self.safety.update(snap.distance, snap.left.wheel_lateral_force,
+                                  snap.right.wheel_lateral_force,
+                                  snap.left.wheel_vertical_force,
+                                  snap.right.wheel_vertical_force)
+
+    def hold_reason(self, sample: SafetySample) -> str:
+        """Why the run must be held after ``sample`` ('' to go on): the derailment
+        criterion, when ``hold_on_derailment`` is set.
+        """
+        if sample.derailment and self.config.safety.hold_on_derailment:
+            return (f"derailment criterion: Y/Q {max(sample.y_over_q):.2f} above "
+                    f"{self.limits.y_over_q:.2f} ({', '.join(sample.exceeded)})")
+        return ""
+
+    def reset(self) -> None:
+        """Forget the history (the run was reset)."""
+        self.safety.reset()

@@ -22,17 +22,13 @@ import numpy as np
 
 from ..model.integrate import Stepper
 from ..model.outputs import JOINT_NAMES
-from ..model.params import Config, ParameterError, from_flat
+from ..model.params import Config, ParameterError, from_flat, to_flat
 from ..model.schema import BY_NAME
 from . import RecordingError
 from .reader import BagReader, Decoder
 from .results import Resimulation
+from .topics import SAFETY, STATE, topic_of
 
-COMMAND_TOPICS = {"cmd/speed": "speed", "cmd/axle_load": "axle_load", "cmd/reset": "reset"}
-# running-safety topics -> their field(s) in Run.safety
-SAFETY_TOPICS = {"running_safety/y_over_q": ("y_over_q_left", "y_over_q_right"),
-                 "running_safety/track_shift_force": ("track_shift_force",),
-                 "running_safety/instability_rms": ("instability_rms",)}
 _Y, _YAW = JOINT_NAMES.index("y"), JOINT_NAMES.index("yaw")
 
 
@@ -40,7 +36,7 @@ KINDS = ("state", "speed", "axle_load", "reset")  # event kinds, coded by their 
 MAX_RESIM_STEPS = 500_000_000  # a re-simulation longer than this is refused (stored dt)
 
 
-@dataclass
+@dataclass(frozen=True)
 class Run:
     """Arrays of a recorded run; times are sim time since the node's start [s]."""
 
@@ -89,20 +85,17 @@ class Run:
 
 
 def _command_kind(topic: str) -> str | None:
-    return next((kind for suffix, kind in COMMAND_TOPICS.items() if _ends(topic, suffix)),
-                None)
+    found = topic_of(topic)
+    return found.command or None if found and found.direction == "in" else None
 
 
 def _is_state(topic: str) -> bool:
-    return _ends(topic, "wheelset_state")
-
-
-def _ends(topic: str, suffix: str) -> bool:
-    return topic == "/" + suffix or topic.endswith("/" + suffix)
+    return STATE.matches(topic)
 
 
 def _safety_fields(topic: str) -> tuple[str, ...] | None:
-    return next((f for suffix, f in SAFETY_TOPICS.items() if _ends(topic, suffix)), None)
+    found = topic_of(topic)
+    return found.fields or None if found else None
 
 
 def _wanted(topic: str) -> bool:
@@ -134,6 +127,31 @@ def _float64(raw) -> float | None:
     return struct.unpack_from("<d" if data[1] == 1 else ">d", data, 4)[0]
 
 
+META_START = "hunting_ros"  # MCAP metadata record written at the start of a run
+META_END = "hunting_ros_end"  # and at its clean end
+
+
+def start_metadata(version: str, config: Config, start_values: dict, state,
+                   origin_ns: int, started_utc: str) -> dict[str, dict[str, str]]:
+    """The metadata a run's recording starts with: everything :func:`load_run` and
+    :func:`resimulate` need (the resolved configuration, the initial state, the time origin).
+    """
+    return {META_START: {
+        "version": version,
+        "configuration": json.dumps(to_flat(config)),
+        "start_parameters": json.dumps(start_values),
+        "initial_state": json.dumps([float(v) for v in state]),
+        "sim_time_origin_ns": str(origin_ns),
+        "started_utc": started_utc}}
+
+
+def end_metadata(sim_time: float, steps: int, rejected: int, resets: int
+                 ) -> dict[str, dict[str, str]]:
+    """The metadata a clean close adds."""
+    return {META_END: {"sim_time_s": f"{sim_time:.9f}", "steps": str(steps),
+                       "rejected_commands": str(rejected), "resets": str(resets)}}
+
+
 def _stored_config(path, meta: dict, lost: list[str]) -> tuple[Config, int]:
     """The stored configuration and time origin, validated; names this version does not
     know are reported and ignored (a recording from an older version still reads).
@@ -163,7 +181,7 @@ def load_run(path: str | Path) -> Run:
     t_ns, pos, vel = array("q"), array("d"), array("d")
     ev_t, ev_k, ev_v = array("q"), array("b"), array("d")
     commands: list[tuple[int, str, float | None]] = []
-    safety: dict[str, array] = {k: array("d") for ks in SAFETY_TOPICS.values() for k in ks}
+    safety: dict[str, array] = {k: array("d") for t in SAFETY for k in t.fields}
     seen_safety: set[str] = set()
     last_state_log = None
     decode = Decoder(reader)
@@ -215,7 +233,7 @@ def load_run(path: str | Path) -> Run:
         ev_v.append(math.nan if value is None else value)
     reader.decode_failures.update(decode.failed)
     lost = reader.lost
-    meta = reader.metadata.get("hunting_ros")
+    meta = reader.metadata.get(META_START)
     if not meta or "configuration" not in meta:
         raise RecordingError(f"{path} has no hunting_ros configuration metadata: not a "
                              "sim_node recording (or its start was lost)")

@@ -16,11 +16,11 @@ import rclpy
 from rclpy.executors import Executor, SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.parameter import Parameter
-from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 
-LATCHED = QoSProfile(
-    depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL
-)
+from .qos import LATCHED, RELIABLE
+
+__all__ = ["LATCHED", "RELIABLE", "Probe", "make_executor", "overrides", "ros_context",
+           "spin_until"]
 
 
 @contextmanager

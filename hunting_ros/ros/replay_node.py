@@ -10,47 +10,21 @@ serving parameter and discovery traffic.
 
 from __future__ import annotations
 
-import importlib
 import sys
 import threading
 import time
 
-import yaml
 from builtin_interfaces.msg import Time
 from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.duration import Duration
 from rclpy.node import Node
-from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from rosgraph_msgs.msg import Clock as ClockMsg
 
 from ..recording import RecordingError
 from ..recording.reader import read_bag
+from .qos import message_class, qos_from_metadata
 
 ACK_TIMEOUT = 2.0  # [s wall] per topic, for the subscribers to acknowledge the last messages
-
-
-def message_class(type_name: str):
-    """The generated class of 'pkg/msg/Type'."""
-    pkg, kind, name = type_name.split("/")
-    try:
-        return getattr(importlib.import_module(f"{pkg}.{kind}"), name)
-    except (ImportError, AttributeError) as exc:
-        raise RecordingError(f"message type {type_name} is not installed: {exc}") from exc
-
-
-def qos_from_metadata(text: str | None) -> QoSProfile:
-    """QoS of the recorded ``offered_qos_profiles`` (reliable, volatile, 10 if absent)."""
-    profile = QoSProfile(depth=10)
-    try:
-        offered = yaml.safe_load(text)[0] if text else {}
-    except (yaml.YAMLError, IndexError, TypeError, KeyError):
-        offered = {}
-    profile.depth = int(offered.get("depth", 10) or 10)
-    profile.reliability = (ReliabilityPolicy.BEST_EFFORT if offered.get("reliability")
-                           == "best_effort" else ReliabilityPolicy.RELIABLE)
-    profile.durability = (DurabilityPolicy.TRANSIENT_LOCAL if offered.get("durability")
-                          == "transient_local" else DurabilityPolicy.VOLATILE)
-    return profile
 
 
 class ReplayNode(Node):

@@ -1,10 +1,12 @@
 """
 sim_node: steps the wheelset in real time and publishes its state (DESIGN.md section 4).
 
-Thin layer: declares the schema's parameters, builds the model's dataclasses, drives the
-compiled stepper from a timer on the steady clock, converts its named snapshots to
-messages. The physics is in ``hunting_ros.model``; what counts as flange contact or an
-invalid state is ``model.outputs.health``.
+The node wires: it declares the schema's parameters, builds the model's dataclasses,
+drives the compiled stepper from a timer on the steady clock, and hands its named
+snapshots to pure builders (``messages.py``, ``markers.py``, ``diagnostics.py``) whose
+messages go to the publishers of the topic table (``recording.topics``) and the recorder.
+The physics is in ``hunting_ros.model``; what counts as flange contact or an invalid
+state is ``model.outputs.health``, the running-safety policy ``model.safety.SafetyMonitor``.
 
 Parameters follow the Jazzy callbacks: the pre-set callback turns an integer given for a
 double into a double and counts every refusal to come (read-only, wrong type, out of
@@ -19,79 +21,35 @@ real lag, and nodes with ``use_sim_time`` follow ``/clock``.
 from __future__ import annotations
 
 import datetime
-import json
 import os
 import sys
 import time
 
-from builtin_interfaces.msg import Time
-from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
-from geometry_msgs.msg import WrenchStamped
 from rcl_interfaces.msg import SetParametersResult
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rclpy.parameter import Parameter
-from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.serialization import serialize_message
-from rosgraph_msgs.msg import Clock as ClockMsg
-from sensor_msgs.msg import JointState
-from std_msgs.msg import Bool, Empty, Float64, Float64MultiArray, MultiArrayDimension
 from std_srvs.srv import Trigger
-from visualization_msgs.msg import MarkerArray
 
 from .. import __version__
 from ..model.integrate import Stepper
-from ..model.linear import hunting_mode
-from ..model.outputs import COEFFICIENT_LABELS, JOINT_NAMES, Snapshot
-from ..model.params import Config, ParameterError, from_flat, to_flat
-from ..model.safety import Limits, RunningSafety, SafetySample
+from ..model.outputs import Snapshot
+from ..model.params import Config, ParameterError, from_flat
+from ..model.safety import SafetyMonitor, SafetySample
 from ..model.schema import SCHEMA
 from ..recording import RecordingError
-from ..recording.writer import BagWriter, qos_yaml
+from ..recording.runs import end_metadata, start_metadata
+from ..recording.topics import COMMANDS, OUTPUTS, topic_of
+from ..recording.writer import BagWriter
+from . import diagnostics, messages
 from .markers import WheelsetMarkers
 from .parameters import coerced, descriptor, refusal, start_values
+from .qos import message_class, profile
 
 MAX_LAG = 0.5  # [s wall] backlog beyond which the node stops trying to catch up
 FAST_BUDGET = 0.02  # [s wall] stepping per tick when real_time_factor is 0
 
-RELIABLE_10 = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE,
-                         durability=DurabilityPolicy.VOLATILE)
-LATCHED_1 = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
-                       durability=DurabilityPolicy.TRANSIENT_LOCAL)
-
-# the published topics of DESIGN.md section 4 (/clock when publish_clock): name -> (type, QoS)
-OUTPUT_TOPICS = {
-    "lateral_displacement": (Float64, RELIABLE_10),
-    "yaw_angle": (Float64, RELIABLE_10),
-    "wheelset_state": (JointState, RELIABLE_10),
-    "creep_forces/left": (WrenchStamped, RELIABLE_10),
-    "creep_forces/right": (WrenchStamped, RELIABLE_10),
-    "creep_coefficients": (Float64MultiArray, RELIABLE_10),
-    "flange_contact": (Bool, LATCHED_1),
-    "track/lateral_alignment": (Float64, RELIABLE_10),
-    "running_safety/y_over_q": (Float64MultiArray, RELIABLE_10),
-    "running_safety/track_shift_force": (Float64, RELIABLE_10),
-    "running_safety/instability_rms": (Float64, RELIABLE_10),
-    "running_safety/alarm": (Bool, LATCHED_1),
-    "wheelset_markers": (MarkerArray, RELIABLE_10),
-    "/diagnostics": (DiagnosticArray, RELIABLE_10),
-}
-# command inputs; every accepted command is recorded on its topic (resets included)
-COMMAND_TOPICS = {"speed": "cmd/speed", "axle_load": "cmd/axle_load", "reset": "cmd/reset"}
-
-
-def _type_name(msg_type) -> str:
-    """'std_msgs/msg/Float64' of a generated message class."""
-    return f"{msg_type.__module__.split('.')[0]}/msg/{msg_type.__name__}"
-
-
-def _qos(profile: QoSProfile) -> str:
-    return qos_yaml(profile.reliability.name.lower(), profile.durability.name.lower(),
-                    profile.depth)
-
-
-def _stamp(ns: int) -> Time:
-    return Time(sec=ns // 1_000_000_000, nanosec=ns % 1_000_000_000)
 
 
 class SimNode(Node):
@@ -136,9 +94,8 @@ class SimNode(Node):
         self._level = None  # /diagnostics level last published
         self._snapshot: Snapshot = self.stepper.snapshot()
         try:
-            self._safety = RunningSafety(self._steps_per_publish * self.dt,
-                                         Limits.of(self.config), self._instability_frequency(),
-                                         self._static_wheel_load())
+            self._safety = SafetyMonitor(self.config, self._steps_per_publish * self.dt,
+                                         self.stepper.speed, self.stepper.axle_load)
         except ValueError as exc:
             raise ParameterError(f"`publish_rate` {rate:g} Hz is too low for the "
                                  f"instability criterion: {exc}") from None
@@ -162,7 +119,7 @@ class SimNode(Node):
         self._diag_timer = self.create_timer(1.0 / self.settings.diagnostics_rate,
                                              self._publish_diagnostics, clock=self._steady)
         self._publish_flange(False)
-        self._emit(self.pubs["running_safety/alarm"], Bool(data=False))
+        self._emit(self.pubs["running_safety/alarm"], messages.flag(False))
         self._publish_outputs()
         self.get_logger().info(
             f"hunting_ros {__version__}: {self.config.options.model} "
@@ -197,8 +154,9 @@ class SimNode(Node):
         for prm in params:
             if prm.name in ("speed", "axle_load"):
                 value = self.stepper.set(prm.name, prm.value)
-                self._record_command(prm.name, Float64(data=value))
-                self._update_safety(load_changed=prm.name == "axle_load")
+                self._record_command(prm.name, value)
+                self._safety.operating_point(self.stepper.speed, self.stepper.axle_load,
+                                             load_changed=prm.name == "axle_load")
             elif prm.name == "real_time_factor":
                 self._rtf = prm.value
                 self._anchor()
@@ -208,80 +166,37 @@ class SimNode(Node):
     def _command(self, name: str, value: float) -> None:
         self.set_parameters([Parameter(name, value=value)])
 
-    # ----- running safety -----
-    def _static_wheel_load(self) -> float:
-        ws = self.config.wheelset
-        return 0.5 * (ws.m * ws.g + self.stepper.axle_load)
-
-    def _instability_frequency(self) -> float:
-        """f0 of the instability band: the parameter, or the linear hunting frequency."""
-        fixed = self.config.safety.instability_frequency
-        if fixed > 0.0:
-            return fixed
-        try:
-            return hunting_mode(self.config, self.stepper.speed, self.stepper.axle_load
-                                ).frequency
-        except ValueError:  # no oscillatory mode (very low speed): the last one holds
-            return getattr(getattr(self, "_safety", None), "frequency", 2.0)
-
-    def _update_safety(self, load_changed: bool) -> None:
-        if load_changed:
-            self._safety.set_limits(Limits.of(self.config, self.stepper.axle_load),
-                                    self._static_wheel_load())
-        f0 = self._instability_frequency()
-        if abs(f0 - self._safety.frequency) > 0.05:  # it moves slowly with the speed
-            self._safety.set_frequency(f0)
-
     # ----- interfaces -----
     def _make_interfaces(self) -> None:
-        self.pubs = {name: self.create_publisher(msg_type, name, qos)
-                     for name, (msg_type, qos) in OUTPUT_TOPICS.items()}
-        self.pub_clock = (self.create_publisher(ClockMsg, "/clock", RELIABLE_10)
-                          if self.settings.publish_clock else None)
-        self.sub_speed = self.create_subscription(
-            Float64, COMMAND_TOPICS["speed"], lambda msg: self._command("speed", msg.data),
-            RELIABLE_10)
-        self.sub_load = self.create_subscription(
-            Float64, COMMAND_TOPICS["axle_load"],
-            lambda msg: self._command("axle_load", msg.data), RELIABLE_10)
-        self.sub_reset = self.create_subscription(
-            Empty, COMMAND_TOPICS["reset"], lambda _msg: self.reset("cmd/reset"), RELIABLE_10)
+        """Publishers and subscriptions of the topic table, and the reset service."""
+        settings = self.settings
+        self.pubs = {t.name: self.create_publisher(message_class(t.type), t.name,
+                                                   profile(t.qos))
+                     for t in OUTPUTS if not t.condition or getattr(settings, t.condition)}
+        self.pub_clock = self.pubs.pop("/clock", None)
+        handlers = {"speed": lambda msg: self._command("speed", msg.data),
+                    "axle_load": lambda msg: self._command("axle_load", msg.data),
+                    "reset": lambda _msg: self.reset("cmd/reset")}
+        self.subs = {kind: self.create_subscription(message_class(t.type), t.name,
+                                                    handlers[kind], profile(t.qos))
+                     for kind, t in COMMANDS.items()}
         self.create_service(Trigger, "reset", self._on_reset)
-        self._msg_state = JointState(name=list(JOINT_NAMES))
-        self._msg_left = WrenchStamped()
-        self._msg_left.header.frame_id = "wheel_left_contact"
-        self._msg_right = WrenchStamped()
-        self._msg_right.header.frame_id = "wheel_right_contact"
-        self._msg_ratio = Float64MultiArray()
-        self._msg_ratio.layout.dim = [MultiArrayDimension(label="y_over_q_left_right", size=2,
-                                                          stride=2)]
-        self._msg_coeff = Float64MultiArray()
-        self._msg_coeff.layout.dim = [
-            MultiArrayDimension(label="wheel_left_right", size=2, stride=8),
-            MultiArrayDimension(label=",".join(COEFFICIENT_LABELS), size=4, stride=4)]
+        self._tick_messages = messages.TickMessages()
 
     # ----- recording -----
     def _open_recorder(self, values: dict) -> None:
+        now = datetime.datetime.now(datetime.timezone.utc)
         path = self.settings.record_path or (
-            "runs/sim_" + datetime.datetime.now(datetime.timezone.utc).strftime(
-                "%Y%m%d_%H%M%S") + f"_{os.getpid()}")
-        meta = {"hunting_ros": {
-            "version": __version__,
-            "configuration": json.dumps(to_flat(self.config)),
-            "start_parameters": json.dumps(values),
-            "initial_state": json.dumps(self.stepper.state.tolist()),
-            "sim_time_origin_ns": str(self.origin_ns),
-            "started_utc": datetime.datetime.now(datetime.timezone.utc).isoformat()}}
+            "runs/sim_" + now.strftime("%Y%m%d_%H%M%S") + f"_{os.getpid()}")
+        meta = start_metadata(__version__, self.config, values, self.stepper.state,
+                              self.origin_ns, now.isoformat())
         try:
             self._recorder = BagWriter(
                 path, meta, split_size=int(self.settings.record_split_size * 1e6),
                 split_duration=self.settings.record_split_duration)
-            for pub in self._recorded_publishers():
-                self._recorder.add_topic(pub.topic_name, _type_name(pub.msg_type),
-                                         _qos(pub.qos_profile))
-            for sub in (self.sub_speed, self.sub_load, self.sub_reset):
-                self._recorder.add_topic(sub.topic_name, _type_name(sub.msg_type),
-                                         _qos(RELIABLE_10))
+            for endpoint in self._recorded_publishers() + list(self.subs.values()):
+                entry = topic_of(endpoint.topic_name)
+                self._recorder.add_topic(endpoint.topic_name, entry.type, entry.qos.offered_yaml)
         except RecordingError:
             # at start nothing is recorded yet: refuse to run unrecorded (the runner prints
             # one line and exits 2) rather than lose the run the user asked to record
@@ -311,11 +226,10 @@ class SimNode(Node):
             except RecordingError as exc:
                 self._recorder_failed(exc)
 
-    def _record_command(self, kind: str, msg) -> None:
+    def _record_command(self, kind: str, value: float | None = None) -> None:
         if self._recorder is not None:
-            topic = {"speed": self.sub_speed, "axle_load": self.sub_load,
-                     "reset": self.sub_reset}[kind].topic_name
-            self._record(topic, serialize_message(msg), self.now_ns)
+            self._record(self.subs[kind].topic_name,
+                         serialize_message(messages.command(kind, value)), self.now_ns)
 
     def _emit(self, pub, msg) -> None:
         """Publish ``msg`` and record the very same CDR bytes (no DDS hop in between)."""
@@ -330,9 +244,8 @@ class SimNode(Node):
         """Finish the bag (summary, metadata.yaml); safe to call twice."""
         if self._recorder is not None:
             try:
-                self._recorder.close({"hunting_ros_end": {
-                    "sim_time_s": f"{self.sim_time:.9f}", "steps": str(self._steps),
-                    "rejected_commands": str(self._rejected), "resets": str(self._resets)}})
+                self._recorder.close(end_metadata(self.sim_time, self._steps, self._rejected,
+                                                  self._resets))
                 self._recorder_state = f"closed: {self._recorder.count} messages"
                 self.get_logger().info(f"recording closed: {self._recorder.count} messages in "
                                        f"{self._recorder.folder}")
@@ -413,7 +326,7 @@ class SimNode(Node):
         self._anchor()
         self._last_contact = -float("inf")
         self._safety.reset()
-        self._record_command("reset", Empty())
+        self._record_command("reset")
         self.get_logger().info(f"reset by the {source} at sim time {self.sim_time:.4f} s")
         self._publish_outputs()
         self._diagnostics_on_change()
@@ -431,42 +344,17 @@ class SimNode(Node):
         if not snap.health.valid:
             self._hold(snap.health.reason)
             return
-        sample = self._safety.update(snap.distance, snap.left.wheel_lateral_force,
-                                     snap.right.wheel_lateral_force,
-                                     snap.left.wheel_vertical_force,
-                                     snap.right.wheel_vertical_force)
+        sample = self._safety.update(snap)
         self._sample = sample
-        stamp = _stamp(self.now_ns)
-        self._emit(self.pubs["lateral_displacement"], Float64(data=snap.lateral_displacement))
-        self._emit(self.pubs["yaw_angle"], Float64(data=snap.yaw_angle))
-        msg = self._msg_state
-        msg.header.stamp = stamp
-        msg.position, msg.velocity, msg.effort = (list(snap.position), list(snap.velocity),
-                                                  list(snap.effort))
-        self._emit(self.pubs["wheelset_state"], msg)
-        for side, wrench, contact in (("left", self._msg_left, snap.left),
-                                      ("right", self._msg_right, snap.right)):
-            wrench.header.stamp = stamp
-            wrench.wrench.force.x = contact.longitudinal_force
-            wrench.wrench.force.y = contact.lateral_force
-            wrench.wrench.force.z = contact.normal_load
-            wrench.wrench.torque.z = contact.spin_moment
-            self._emit(self.pubs[f"creep_forces/{side}"], wrench)
-        self._msg_coeff.data = snap.coefficients
-        self._emit(self.pubs["creep_coefficients"], self._msg_coeff)
-        self._emit(self.pubs["track/lateral_alignment"], Float64(data=snap.track_alignment))
-        self._msg_ratio.data = list(sample.y_over_q)
-        self._emit(self.pubs["running_safety/y_over_q"], self._msg_ratio)
-        self._emit(self.pubs["running_safety/track_shift_force"],
-                   Float64(data=sample.track_shift_force))
-        self._emit(self.pubs["running_safety/instability_rms"],
-                   Float64(data=sample.instability_rms))
+        at = messages.stamp(self.now_ns)
+        for topic, msg in self._tick_messages.build(snap, sample, at):
+            self._emit(self.pubs[topic], msg)
         publishes = self._steps // self._steps_per_publish
         if self._publishes_per_marker and publishes % self._publishes_per_marker == 0:
             self._emit(self.pubs["wheelset_markers"], self._markers.build(
-                stamp, snap, snap.distance, self._exaggeration))
+                at, snap, snap.distance, self._exaggeration))
         if self.pub_clock is not None:
-            self._emit(self.pub_clock, ClockMsg(clock=stamp))
+            self._emit(self.pub_clock, messages.clock(at))
         # flange_contact: true from the first contact until none for flange_hold_time
         if snap.health.flange_contact:
             self._last_contact = self.sim_time
@@ -475,31 +363,22 @@ class SimNode(Node):
             self._publish_flange(flange)
         if bool(sample.exceeded) != self._alarm:
             self._alarm = bool(sample.exceeded)
-            self._emit(self.pubs["running_safety/alarm"], Bool(data=self._alarm))
-        if sample.derailment and self.config.safety.hold_on_derailment:
-            self._hold(f"derailment criterion: Y/Q {max(sample.y_over_q):.2f} above "
-                       f"{self._safety.limits.y_over_q:.2f} ({', '.join(sample.exceeded)})")
+            self._emit(self.pubs["running_safety/alarm"], messages.flag(self._alarm))
+        reason = self._safety.hold_reason(sample)
+        if reason:
+            self._hold(reason)
             return
         self._diagnostics_on_change()
 
     def _publish_flange(self, contact: bool) -> None:
         self._flange = contact
-        self._emit(self.pubs["flange_contact"], Bool(data=contact))
+        self._emit(self.pubs["flange_contact"], messages.flag(contact))
 
     def _status(self) -> tuple[int, str]:
         """The /diagnostics level and message now."""
-        if self._hold_reason:
-            return DiagnosticStatus.ERROR, f"simulation held: {self._hold_reason}"
-        if self._recorder_state.startswith("failed"):
-            return DiagnosticStatus.ERROR, f"recorder {self._recorder_state}"
-        if self._alarm:
-            return DiagnosticStatus.WARN, ("running-safety limit exceeded: "
-                                           + ", ".join(self._sample.exceeded))
-        if self._flange:
-            side = self._snapshot.health.flange_side
-            return DiagnosticStatus.WARN, ("flange contact" if side == "none"
-                                           else f"flange contact, {side} wheel")
-        return DiagnosticStatus.OK, "running"
+        return diagnostics.level(self._hold_reason, self._recorder_state, self._alarm,
+                                 self._sample.exceeded if self._sample else (), self._flange,
+                                 self._snapshot.health.flange_side)
 
     def _diagnostics_on_change(self) -> None:
         """Publish /diagnostics now if its level changed (else it waits for its timer)."""
@@ -512,49 +391,19 @@ class SimNode(Node):
         if now - wall0 > 0.2:
             self._achieved = (self._steps - steps0) * self.dt / (now - wall0)
             self._window = (now, self._steps)
-        status = DiagnosticStatus(name="hunting_ros: wheelset", hardware_id=self.get_name())
-        status.level, status.message = self._status()
-        self._level = status.level
-        snap, sample, limits = self._snapshot, self._sample, self._safety.limits
-        values = {
-            "speed_mps": f"{self.stepper.speed:.6g}",
-            "axle_load_n": f"{self.stepper.axle_load:.6g}",
-            "model": self.config.options.model,
-            "contact": self.config.options.contact,
-            "track_irregularity": self.config.track.track_irregularity,
-            "sim_time_s": f"{self.sim_time:.4f}",
-            "distance_m": f"{snap.distance:.3f}",
-            "real_time_factor_target": f"{self._rtf:g}",
-            "real_time_factor_achieved": f"{self._achieved:.4f}",
-            "overruns": str(self._overruns),
-            "ticks": str(self._ticks),
-            "lag_resets": str(self._lag_resets),
-            "rejected_commands": str(self._rejected),
-            "last_refusal": self._last_refusal or "-",
-            "resets": str(self._resets),
-            "recorder": self._recorder_state,
-            "flange_side": snap.health.flange_side,
-            "lateral_displacement_m": f"{snap.lateral_displacement:.6g}",
-            "flange_clearance_m": f"{snap.health.clearance:.6g}",
-            "y_over_q_limit": f"{limits.y_over_q:.3g}",
-            "track_shift_force_limit_n": f"{limits.track_shift_force:.6g}",
-            "instability_limit_n": f"{limits.instability:.6g}",
-            "instability_frequency_hz": f"{self._safety.frequency:.3f}",
-        }
-        if sample is not None:
-            values.update({
-                "y_over_q_left": f"{sample.y_over_q[0]:.4g}",
-                "y_over_q_right": f"{sample.y_over_q[1]:.4g}",
-                "track_shift_force_2m_n": f"{sample.track_shift_force_2m:.6g}",
-                "instability_rms_n": f"{sample.instability_rms:.6g}",
-                "wheel_unloading_left": f"{sample.unloading[0]:.4g}",
-                "wheel_unloading_right": f"{sample.unloading[1]:.4g}",
-                "limits_exceeded": ", ".join(sample.exceeded) or "-",
-            })
-        status.values = [KeyValue(key=k, value=v) for k, v in values.items()]
-        msg = DiagnosticArray(status=[status])
-        msg.header.stamp = _stamp(self.now_ns)
-        self._emit(self.pubs["/diagnostics"], msg)
+        status = self._status()
+        self._level = status[0]
+        counters = diagnostics.Counters(
+            self.sim_time, self._rtf, self._achieved, self._overruns, self._ticks,
+            self._lag_resets, self._rejected, self._last_refusal, self._resets,
+            self._recorder_state)
+        opt = self.config.options
+        pairs = diagnostics.values(self.stepper.speed, self.stepper.axle_load, opt.model,
+                                   opt.contact, self.config.track.track_irregularity,
+                                   counters, self._snapshot, self._safety.limits,
+                                   self._safety.frequency, self._sample)
+        self._emit(self.pubs["/diagnostics"], diagnostics.array(
+            self.get_fully_qualified_name(), status, pairs, messages.stamp(self.now_ns)))
         if self._recorder is not None:
             try:
                 self._recorder.maybe_flush()

@@ -1,0 +1,135 @@
+"""
+The topic table: every topic of sim_node once (DESIGN.md section 4), read by all who need it.
+
+sim_node creates its publishers and subscriptions from it, the recorder registers its
+channels from it, the run loader finds states, commands and running-safety samples by it,
+replay and the docs list it, and test_topics.py holds DESIGN.md's table to it. Types are
+ROS type names and QoS plain values, so the table needs no ROS: ``ros/qos.py`` turns them
+into rclpy objects. Adding a topic: a row here, and its message in ``ros/messages.py``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from .writer import qos_yaml
+
+
+@dataclass(frozen=True)
+class Qos:
+    """A QoS profile as values (keep-last history)."""
+
+    reliability: str  # reliable | best_effort
+    durability: str  # volatile | transient_local
+    depth: int
+
+    @property
+    def offered_yaml(self) -> str:
+        """The rosbag2 ``offered_qos_profiles`` channel metadata of this profile."""
+        return qos_yaml(self.reliability, self.durability, self.depth)
+
+    @property
+    def text(self) -> str:
+        """As DESIGN.md section 4 writes it: 'reliable, volatile, 10'."""
+        return f"{self.reliability}, {self.durability}, {self.depth}"
+
+
+RELIABLE_10 = Qos("reliable", "volatile", 10)
+LATCHED_1 = Qos("reliable", "transient_local", 1)
+
+
+@dataclass(frozen=True)
+class Topic:
+    """One topic of sim_node."""
+
+    name: str  # relative (namespaced, remappable) unless it starts with /
+    type: str  # ROS type name, e.g. std_msgs/msg/Float64
+    qos: Qos
+    direction: str  # out (published) | in (subscribed)
+    content: str  # what it carries, with its unit
+    command: str = ""  # an input: the run-time setting it commands (speed, axle_load, reset)
+    fields: tuple[str, ...] = ()  # running-safety values it carries, in order (run loader)
+    rate: str = "tick"  # out: tick (publish_rate) | marker (marker_rate) | diagnostics |
+    #                     change (published when its value changes) | clock
+    condition: str = ""  # a node setting that must be true for it to exist
+
+    @property
+    def short_type(self) -> str:
+        """'std_msgs/Float64', as DESIGN.md writes types."""
+        pkg, _, name = self.type.split("/")
+        return f"{pkg}/{name}"
+
+    def matches(self, recorded: str) -> bool:
+        """Whether a recorded (fully qualified) topic name is this topic in any namespace."""
+        if self.name.startswith("/"):
+            return recorded == self.name
+        return recorded == "/" + self.name or recorded.endswith("/" + self.name)
+
+
+def _out(name: str, type_: str, content: str, qos: Qos = RELIABLE_10, **kw) -> Topic:
+    return Topic(name, type_, qos, "out", content, **kw)
+
+
+def _in(name: str, type_: str, content: str, command: str) -> Topic:
+    return Topic(name, type_, RELIABLE_10, "in", content, command=command)
+
+
+FLOAT64 = "std_msgs/msg/Float64"
+TOPICS = (
+    _in("cmd/speed", FLOAT64, "forward speed V [m/s]", "speed"),
+    _in("cmd/axle_load", FLOAT64, "external vertical load W_ext [N]", "axle_load"),
+    _in("cmd/reset", "std_msgs/msg/Empty", "back to the initial state (as the reset service)",
+        "reset"),
+    _out("lateral_displacement", FLOAT64, "y on the track [m]"),
+    _out("yaw_angle", FLOAT64, "psi to the track tangent [rad]"),
+    _out("wheelset_state", "sensor_msgs/msg/JointState", "stamped; every generalised "
+         "coordinate of the model with position and velocity; arrays never empty"),
+    _out("creep_forces/left", "geometry_msgs/msg/WrenchStamped", "frame wheel_left_contact: "
+         "force.x longitudinal and force.y lateral creep force [N], force.z normal load [N], "
+         "torque.z spin moment [N m]"),
+    _out("creep_forces/right", "geometry_msgs/msg/WrenchStamped", "frame "
+         "wheel_right_contact, as the left"),
+    _out("creep_coefficients", "std_msgs/msg/Float64MultiArray", "f11, f12, f22, f33 of the "
+         "left then the right wheel (labelled layout)"),
+    _out("flange_contact", "std_msgs/msg/Bool", "published on change", LATCHED_1,
+         rate="change"),
+    _out("track/lateral_alignment", FLOAT64, "track irregularity (lateral alignment) at the "
+         "wheelset [m]"),
+    _out("running_safety/y_over_q", "std_msgs/msg/Float64MultiArray", "Y/Q of the left, then "
+         "the right wheel [-]", fields=("y_over_q_left", "y_over_q_right")),
+    _out("running_safety/track_shift_force", FLOAT64, "sum Y, sum of the lateral wheel forces "
+         "on the axle [N]", fields=("track_shift_force",)),
+    _out("running_safety/instability_rms", FLOAT64, "sliding r.m.s. of sum Y band-passed "
+         "around the hunting frequency (EN 14363 / UIC 518) [N]",
+         fields=("instability_rms",)),
+    _out("running_safety/alarm", "std_msgs/msg/Bool", "true while any running-safety limit is "
+         "exceeded (which: on /diagnostics)", LATCHED_1, rate="change"),
+    _out("wheelset_markers", "visualization_msgs/msg/MarkerArray", "rails, axle and wheels, "
+         "contact and force arrows in the frame track, lateral motion exaggerated",
+         rate="marker"),
+    _out("/diagnostics", "diagnostic_msgs/msg/DiagnosticArray", "~1 Hz and on change: OK / "
+         "WARN flange contact / ERROR; speed, load, real-time factor, overruns, refusals, "
+         "recorder state", rate="diagnostics"),
+    _out("/clock", "rosgraph_msgs/msg/Clock", "sim time", rate="clock",
+         condition="publish_clock"),
+)
+BY_NAME = {t.name: t for t in TOPICS}
+OUTPUTS = tuple(t for t in TOPICS if t.direction == "out")
+COMMANDS = {t.command: t for t in TOPICS if t.command}
+STATE = BY_NAME["wheelset_state"]
+SAFETY = tuple(t for t in TOPICS if t.fields)
+
+
+def topic_of(recorded: str) -> Topic | None:
+    """The table's topic of a recorded (fully qualified) name, in any namespace."""
+    return next((t for t in TOPICS if t.matches(recorded)), None)
+
+
+def markdown_table() -> str:
+    """The table in DESIGN.md section 4's form (docs/TOPICS.md)."""
+    lines = ["| topic | dir | type | QoS | content |", "|---|---|---|---|---|"]
+    for t in TOPICS:
+        extra = f"; when `{t.condition}` is true" if t.condition else ""
+        lines.append(f"| `{t.name}` | {t.direction} | {t.short_type} | {t.qos.text} | "
+                     f"{t.content}{extra} |")
+    return "\n".join(lines) + "\n"

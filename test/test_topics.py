@@ -1,0 +1,62 @@
+"""The topic table (recording/topics.py) against DESIGN.md section 4 and the generated docs."""
+
+import re
+from pathlib import Path
+
+import pytest
+
+from hunting_ros.recording.topics import BY_NAME, TOPICS, markdown_table
+
+ROOT = Path(__file__).resolve().parents[1]
+DESIGN = ROOT / "docs" / "DESIGN.md"  # a copy of the contract (../shared/DESIGN.md)
+
+
+def _design_rows(text: str) -> list[tuple[str, str, str, str]]:
+    """(topic, dir, type, QoS) of section 4's table; "same" QoS is the row above's."""
+    section = text.split("## 4.", 1)[1].split("\n## ", 1)[0]
+    rows, previous = [], ""
+    for line in section.splitlines():
+        cells = [c.strip() for c in line.strip().strip("|").split("|")]
+        if len(cells) < 5 or not cells[0].startswith("`"):
+            continue
+        qos = previous if cells[3] == "same" else cells[3]
+        previous = qos
+        for name in re.findall(r"`([^`]+)`", cells[0]):  # a row may name two topics
+            rows.append((name, cells[1], cells[2], qos))
+    return rows
+
+
+def test_design_table_is_the_topic_table():
+    """Every topic of DESIGN.md section 4 is in the table with its direction, type and QoS
+    (reliability, durability where given, depth); the table adds only cmd/reset.
+    """
+    rows = _design_rows(DESIGN.read_text())
+    assert len(rows) >= 15
+    for name, direction, type_, qos in rows:
+        topic = BY_NAME[name]
+        assert (topic.direction, topic.short_type) == (direction, type_), name
+        words = [w.strip() for w in qos.split(",")]
+        assert words[0] == topic.qos.reliability and int(words[-1]) == topic.qos.depth, name
+        if len(words) == 3:
+            assert words[1] == topic.qos.durability, name
+    assert {t.name for t in TOPICS} - {r[0] for r in rows} == {"cmd/reset"}
+
+
+def test_design_copy_is_the_shared_contract():
+    """docs/DESIGN.md is the shared contract, where that is beside the checkout."""
+    shared = ROOT.parent / "shared" / "DESIGN.md"
+    if not shared.exists():
+        pytest.skip("no ../shared/DESIGN.md beside this checkout")
+    assert DESIGN.read_text() == shared.read_text()
+
+
+def test_topics_doc_is_generated_from_the_table():
+    """docs/TOPICS.md ends with the table's Markdown (it cannot go stale)."""
+    assert (ROOT / "docs" / "TOPICS.md").read_text().endswith(markdown_table())
+
+
+def test_names_are_relative_but_the_global_ones():
+    """Relative names (namespaces and remaps apply); /diagnostics and /clock absolute."""
+    absolute = {t.name for t in TOPICS if t.name.startswith("/")}
+    assert absolute == {"/diagnostics", "/clock"}
+    assert all(re.fullmatch(r"/?[a-z_]+(/[a-z_]+)*", t.name) for t in TOPICS)
