@@ -9,6 +9,7 @@ The one intended difference: a sweep point's ``frequency_hz`` is now read on the
 import contextlib
 import io
 import json
+import sys
 from pathlib import Path
 
 import pytest
@@ -25,24 +26,10 @@ from hunting_ros.recording.results import RecordingInfo, Resimulation
 HERE = Path(__file__).resolve().parent / "fixtures"
 CHANGED = {"frequency_hz"}  # keys of sweep points the issue changes on purpose
 
-# case -> argv as in make_fixtures.py (FILE.x: the case's output file, RUN: the recording)
-CASES = {
-    "critical_speed": ["critical-speed", "--model", "3dof", "--contact", "dcc",
-                       "--axle-load", "18000", "--json"],
-    "critical_speed_table": ["critical-speed", "--table", "--json"],
-    "sweep": ["sweep", "--model", "2dof,3dof", "--contact", "scc", "--axle-loads", "0",
-              "--speed-min", "45", "--speed-max", "49", "--speed-step", "2",
-              "--duration", "8", "--jobs", "1", "--no-progress",
-              "--json", "FILE.json", "--csv", "FILE.csv"],
-    "continuation": ["continuation", "--model", "2dof", "--contact", "scc",
-                     "--axle-loads", "0", "--speed-min", "50", "--speed-max", "56",
-                     "--no-progress", "--json", "FILE.json", "--csv", "FILE.csv"],
-    "map": ["map", "--model", "2dof", "--contact", "dcc", "--vary", "lam=0.1:0.3:3",
-            "--vary", "axle_load=0,18000", "--no-cache", "--jobs", "1", "--no-progress",
-            "--json", "FILE.json", "--csv", "FILE.csv"],
-    "info": ["info", "RUN", "--json"],
-    "resim": ["resim", "RUN", "--json"],
-}
+# case -> argv, as make_fixtures.py ran them (FILE.x: the case's output file, RUN: the run)
+sys.path.insert(0, str(HERE))
+from make_fixtures import CASES  # noqa: E402
+
 LOADERS = {"critical_speed": CriticalSpeed, "critical_speed_table": CriticalSpeed,
            "sweep": CaseResult, "continuation": ContinuationCase, "map": StabilityMap,
            "info": RecordingInfo, "resim": Resimulation}

@@ -31,13 +31,11 @@ def run(args: argparse.Namespace) -> int:
 
     if args.table:
         rows = critical_speed_table(config_of(args))
-        if not args.json:
-            say(args, critical_speed_markdown(rows))
+        say(args, critical_speed_markdown(rows))
         write_json(args, [r.to_json() for r in rows])
         return 0 if all(r.success for r in rows) else 1
     config = config_of(args, model=args.model, contact=args.contact, axle_load=args.axle_load)
     result = linear_critical_speed(config, args.axle_load)
-    if not args.json:
-        say(args, critical_speed_line(result))
+    say(args, critical_speed_line(result))
     write_json(args, result.to_json())
     return 0 if result.success else 1

@@ -24,7 +24,6 @@ def run(args: argparse.Namespace) -> int:
     from ..recording.reader import info
 
     result = info(args.run)
-    if not args.json:
-        say(args, info_text(result, args.run))
+    say(args, info_text(result, args.run))
     write_json(args, result.to_json())
     return 0

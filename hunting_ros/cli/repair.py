@@ -28,7 +28,6 @@ def run(args: argparse.Namespace) -> int:
     from ..recording.repair import repair
 
     result = repair(args.run, args.output)
-    if not args.json:
-        say(args, repair_text(result))
+    say(args, repair_text(result))
     write_json(args, result.to_json())
     return 0

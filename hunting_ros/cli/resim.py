@@ -29,7 +29,6 @@ def run(args: argparse.Namespace) -> int:
     if args.set:
         loaded = replace(loaded, config=loaded.config.replace(**dict(args.set)))
     result = resimulate(loaded)
-    if not args.json:
-        say(args, resimulation_text(result))
+    say(args, resimulation_text(result))
     write_json(args, result.to_json())
     return 0
