@@ -50,6 +50,31 @@ EXTRAS_REQUIRE = {
              "ruff>=0.15"],
 }
 
+# The executables `ros2 run hunting_ros ...` finds, on both routes: colcon installs the
+# console scripts into lib/hunting_ros (setup.cfg); a pip install gets resource/ros2_run.sh
+# there under each name (written into build/ here, so the tree holds it once).
+EXECUTABLES = {
+    "sim_node": "hunting_ros.ros.entry:sim_node",
+    "replay_node": "hunting_ros.ros.entry:replay_node",
+    "hunting": "hunting_ros.cli:main",
+    "hunting_demo": "hunting_ros.ros.demo:main",
+}
+
+
+def ros2_run_wrappers() -> list[str]:
+    """build/ros2_run/<name> for every executable: copies of resource/ros2_run.sh."""
+    out = HERE / "build" / "ros2_run"
+    out.mkdir(parents=True, exist_ok=True)
+    text = (HERE / "resource" / "ros2_run.sh").read_text()
+    paths = []
+    for name in EXECUTABLES:
+        path = out / name
+        path.write_text(text)
+        path.chmod(0o755)
+        paths.append(str(path.relative_to(HERE)))
+    return paths
+
+
 setup(
     name=package_name,
     version=package_version(),
@@ -61,8 +86,8 @@ setup(
         ("share/" + package_name + "/launch", glob("launch/*.launch.py")),
         ("share/" + package_name + "/foxglove", glob("foxglove/*.json")),
         # ros2 run looks in lib/<package>; colcon puts the console scripts there through
-        # setup.cfg, a pip install needs this wrapper (it finds the venv's python)
-        ("lib/" + package_name, ["resource/sim_node", "resource/replay_node"]),
+        # setup.cfg, a pip install needs these wrappers (they find the venv's python)
+        ("lib/" + package_name, ros2_run_wrappers()),
     ],
     install_requires=["setuptools", *INSTALL_REQUIRES,
                       *([] if os.environ.get("ROS_DISTRO") else ROS_WHEELS)],
@@ -73,12 +98,6 @@ setup(
     maintainer_email="hunting-ros@example.org",
     description="Railway wheelset hunting simulation and analysis for ROS 2",
     license="Apache-2.0",
-    entry_points={
-        "console_scripts": [
-            "hunting = hunting_ros.cli:main",
-            "sim_node = hunting_ros.ros.entry:sim_node",
-            "replay_node = hunting_ros.ros.entry:replay_node",
-            "hunting_demo = hunting_ros.ros.demo:main",
-        ],
-    },
+    entry_points={"console_scripts": [f"{name} = {target}"
+                                      for name, target in EXECUTABLES.items()]},
 )

@@ -65,7 +65,7 @@ def loss_window(folder: Path, rng: random.Random) -> float:
         proc.wait(timeout=10)
         received = {_stamp_ns(m): t for m, t in probe.msgs["wheelset_state"]}
     run = load_run(folder)
-    last = run.origin_ns + int(round(run.t[-1] * 1e9))  # back onto the stamps' time line
+    last = int(run.stamps[-1])  # the last recorded state, on the stamps' time line
     return killed - received[last]
 
 

@@ -200,8 +200,9 @@ def test_sigkill_keeps_all_but_the_last_flush_window(tmp_path):
     assert not data.complete
     assert any("not closed" in line for line in data.lost)
     run = load_run(tmp_path / "bag")
-    received_s = (received_ns - run.origin_ns) * 1e-9
-    assert run.t[-1] >= received_s - 10 * FLUSH_INTERVAL, (run.t[-1], received_s)
+    # on the stamps' line (stamps run ahead of log times by any wall time not stepped)
+    lost_s = (received_ns - int(run.stamps[-1])) * 1e-9
+    assert lost_s <= 10 * FLUSH_INTERVAL, (lost_s, run.t[-1])
     assert len(run.t) >= 100 * (run.t[-1] - 0.0)  # no hole: 100 Hz all the way
 
 

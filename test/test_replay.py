@@ -21,7 +21,6 @@ from rosutil import make_executor, overrides, ros_context, wait_for
 ROOT = Path(__file__).resolve().parents[1]
 
 
-
 @pytest.fixture(scope="module")
 def real_time_bag(tmp_path_factory):
     """3 s of a real-time run at 100 Hz (10 ms between messages)."""
@@ -141,3 +140,34 @@ def test_replay_of_hostile_files(real_time_bag, tmp_path):
                               env=env, capture_output=True, text=True, timeout=60)
         assert proc.returncode == status, proc.stderr
         assert text in proc.stderr and "Traceback" not in proc.stderr
+
+
+def test_replay_advertises_what_it_replays_and_can_leave_commands_out(tmp_path):
+    """A bag with one speed command: replay advertises exactly the topics that hold
+    messages (cmd/speed yes; cmd/axle_load and cmd/reset, empty, not), so its count is
+    what `hunting info` lists; skip_commands leaves every cmd/ topic out.
+    """
+    from hunting_ros.recording.reader import info
+
+    path = tmp_path / "bag"
+    with ros_context() as ctx:
+        node = SimNode(context=ctx, parameter_overrides=overrides(
+            record=True, record_path=str(path), real_time_factor=0.0))
+        ex = make_executor(ctx, node)
+        wait_for(ex, lambda: node.sim_time > 0.5, "0.5 s of sim time", 120.0)
+        node.set_parameters([Parameter("speed", value=40.0)])
+        wait_for(ex, lambda: node.sim_time > 1.0, "1 s of sim time", 120.0)
+        node.destroy_node()
+    with_messages = set(info(path).topics)
+    with ros_context() as ctx:
+        replay = ReplayNode(context=ctx, parameter_overrides=[Parameter("bag", value=str(path))])
+        advertised = {pub.topic_name for pub in replay.pubs.values()}
+        replay.destroy_node()
+    assert advertised == with_messages and "/cmd/speed" in advertised
+    assert not {"/cmd/axle_load", "/cmd/reset"} & advertised
+    with ros_context() as ctx:
+        replay = ReplayNode(context=ctx, parameter_overrides=[
+            Parameter("bag", value=str(path)), Parameter("skip_commands", value=True)])
+        without = {pub.topic_name for pub in replay.pubs.values()}
+        replay.destroy_node()
+    assert without == with_messages - {"/cmd/speed"}

@@ -1,5 +1,6 @@
 """sim_node as a user starts it: a separate process, discovered over DDS on localhost."""
 
+import importlib.metadata
 import math
 import os
 import signal
@@ -112,3 +113,24 @@ def test_ros2_run_wrapper_of_pip_install(tmp_path):
     finally:
         status = _stop(proc, signal.SIGTERM)
     assert status == 0, (tmp_path / "stderr.txt").read_text()
+
+
+def test_ros2_run_finds_the_same_executables_on_both_routes():
+    """A pip install's lib/hunting_ros holds the four executables a colcon install puts
+    there (the console scripts of setup.py, installed by setup.cfg's install_scripts), and
+    each runs: `hunting` and `hunting_demo` answer --help.
+    """
+    import configparser
+
+    lib = Path(sys.prefix) / "lib" / "hunting_ros"
+    names = {p.name for p in lib.iterdir() if os.access(p, os.X_OK)}
+    scripts = {ep.name for ep in importlib.metadata.entry_points(group="console_scripts")
+               if ep.value.startswith("hunting_ros.")}
+    assert names >= scripts == {"sim_node", "replay_node", "hunting", "hunting_demo"}
+    cfg = configparser.ConfigParser()
+    cfg.read(Path(__file__).resolve().parents[1] / "setup.cfg")
+    assert cfg["install"]["install_scripts"] == "$base/lib/hunting_ros"
+    for name in ("hunting", "hunting_demo"):
+        done = subprocess.run([str(lib / name), "--help"], capture_output=True, text=True,
+                              timeout=120)
+        assert done.returncode == 0 and "usage" in done.stdout.lower(), (name, done.stderr)

@@ -28,11 +28,12 @@ from . import (
     resim,
     stability_map,
     sweep,
+    warmup,
 )
 from .common import Parser
 
 VERBS = (critical_speed, sweep, continuation, stability_map, paper_figures, info, repair, resim,
-         analyze, params, replay)
+         analyze, params, replay, warmup)
 
 
 def build_parser() -> Parser:

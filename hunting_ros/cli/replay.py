@@ -22,6 +22,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="skip the first S seconds")
     parser.add_argument("--topics", default="", help="comma list of topics (default all)")
     parser.add_argument("--clock", action="store_true", help="publish /clock")
+    parser.add_argument("--no-commands", action="store_true",
+                        help="leave out the recorded commands (cmd/...), which would command "
+                        "a live sim_node beside the replay")
 
 
 def run(args: argparse.Namespace) -> int:
@@ -36,7 +39,8 @@ def run(args: argparse.Namespace) -> int:
     ros_args = ["--ros-args", "-p", f"bag:={args.run}", "-p", f"rate:={float(args.rate)}",
                 "-p", f"loop:={str(args.loop).lower()}", "-p",
                 f"start_offset:={float(args.start_offset)}", "-p",
-                f"publish_clock:={str(args.clock).lower()}"]
+                f"publish_clock:={str(args.clock).lower()}", "-p",
+                f"skip_commands:={str(args.no_commands).lower()}"]
     if args.topics:
         ros_args += ["-p", f"topics:={args.topics}"]
     child = subprocess.Popen([sys.executable, "-m", "hunting_ros.ros.replay_node", *ros_args])

@@ -60,6 +60,14 @@ class Stepper:
         self.substeps = 0
         self._deriv(self.state, self.p, self.work[0], self.out)  # what snapshot() names
 
+    def warm_up(self) -> bool:
+        """Load (or compile) the case's kernels now, on scratch copies: the first
+        ``advance`` then runs at once. Returns whether anything had to be compiled.
+        """
+        state, work, out = self.state.copy(), self.work.copy(), self.out.copy()
+        self._advance(state, self.p.copy(), self.dt, 0, work, out)
+        return any(bool(f.stats.cache_misses) for f in (self._advance, self._deriv))
+
     @property
     def speed(self) -> float:
         """Forward speed V in force [m/s]."""

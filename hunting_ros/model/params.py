@@ -22,11 +22,11 @@ from .schema import (
     BY_NAME,
     MAX_AXLE_LOAD,
     MAX_SPEED,
-    ROS_BUILTIN,
     SCHEMA,
     SECTIONS,
     ParameterError,
     check,
+    ros_builtin,
     spec,
     validate,
 )
@@ -173,10 +173,23 @@ def read_parameter_file(path: str | Path) -> dict[str, Any]:
     merged: dict[str, Any] = {}
     for node_entry in document.values():
         if isinstance(node_entry, dict) and isinstance(node_entry.get("ros__parameters"), dict):
-            merged.update(node_entry["ros__parameters"])
+            merged.update(_dotted(node_entry["ros__parameters"]))
     if not merged:
         raise ParameterError(f"config file {path} has no `ros__parameters` section")
     return merged
+
+
+def _dotted(values: dict, prefix: str = "") -> dict[str, Any]:
+    """Nested mappings of a parameter file as dotted names, as ROS reads them
+    (``qos_overrides: {/x: {publisher: {depth: 5}}}`` is ``qos_overrides./x.publisher.depth``).
+    """
+    flat: dict[str, Any] = {}
+    for name, value in values.items():
+        if isinstance(value, dict):
+            flat.update(_dotted(value, f"{prefix}{name}."))
+        else:
+            flat[f"{prefix}{name}"] = value
+    return flat
 
 
 def load_config(path: str | Path | None = None, **overrides: Any) -> Config:
@@ -186,7 +199,7 @@ def load_config(path: str | Path | None = None, **overrides: Any) -> Config:
     """
     values = read_parameter_file(path or default_config_path())
     values.update(overrides)
-    return from_flat({k: v for k, v in values.items() if k not in ROS_BUILTIN})
+    return from_flat({k: v for k, v in values.items() if not ros_builtin(k)})
 
 
 def parse_assignment(text: str) -> tuple[str, Any]:

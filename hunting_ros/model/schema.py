@@ -347,8 +347,16 @@ SCHEMA: tuple[Spec, ...] = (
 BY_NAME: dict[str, Spec] = {spec.name: spec for spec in SCHEMA}
 assert len(BY_NAME) == len(SCHEMA), "duplicate parameter names in the schema"
 RUNTIME = tuple(spec.name for spec in SCHEMA if spec.runtime)
-# parameters rclpy declares itself on every node; a params file may set them
-ROS_BUILTIN = frozenset({"use_sim_time"})
+# parameters rclpy declares itself on every Jazzy node (a `ros2 param dump` carries them),
+# and the QoS overrides rclpy reads only for publishers created with overriding options
+# (none here): a params file may set them, rclpy applies or ignores them as it does
+ROS_BUILTIN = frozenset({"use_sim_time", "start_type_description_service"})
+ROS_BUILTIN_PREFIXES = ("qos_overrides.",)
+
+
+def ros_builtin(name: str) -> bool:
+    """Whether ``name`` is a parameter rclpy itself handles, not the schema's."""
+    return name in ROS_BUILTIN or name.startswith(ROS_BUILTIN_PREFIXES)
 
 
 def spec(name: str) -> Spec:

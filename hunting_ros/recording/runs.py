@@ -41,7 +41,7 @@ class Run:
     """Arrays of a recorded run; times are sim time since the node's start [s]."""
 
     config: Config
-    t: np.ndarray  # JointState stamps [s]
+    t: np.ndarray  # sim time of each state: its log time - origin [s]
     position: np.ndarray  # (n, 6): JOINT_NAMES
     velocity: np.ndarray  # (n, 6)
     speed: np.ndarray  # commanded speed in force at each sample [m/s]
@@ -54,11 +54,14 @@ class Run:
     event_kind: np.ndarray
     event_value: np.ndarray
     time_step: float
-    origin_ns: int = 0  # sim time 0 on the ROS time line (stamps - origin = run time)
+    origin_ns: int = 0  # sim time 0 on the ROS time line (log time - origin = sim time)
     # the node's running-safety quantities at each sample (NaN where not recorded)
     safety: dict[str, np.ndarray] = field(default_factory=dict)
     lost: list[str] = field(default_factory=list)
     complete: bool = True
+    # the states' header stamps [ns]: origin + sim time + the wall time the run did not
+    # step (lag resets, holds), what a subscriber saw
+    stamps: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=np.int64))
 
     @property
     def y(self) -> np.ndarray:
@@ -178,7 +181,7 @@ def load_run(path: str | Path) -> Run:
         states that do not decode), or a stored value that is invalid
     """
     reader = BagReader(path)
-    t_ns, pos, vel = array("q"), array("d"), array("d")
+    t_ns, stamps, pos, vel = array("q"), array("q"), array("d"), array("d")
     ev_t, ev_k, ev_v = array("q"), array("b"), array("d")
     commands: list[tuple[int, str, float | None]] = []
     safety: dict[str, array] = {k: array("d") for t in SAFETY for k in t.fields}
@@ -205,14 +208,14 @@ def load_run(path: str | Path) -> Run:
             if msg is None:
                 continue
         if state:
-            stamp = msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec
             if len(msg.position) != 6 or len(msg.velocity) != 6:
                 raise RecordingError(f"{path}: a wheelset_state has {len(msg.position)} "
                                      "positions, not the 6 of x y z roll yaw spin")
-            ev_t.append(stamp)
+            ev_t.append(log_time)
             ev_k.append(0)
             ev_v.append(len(t_ns))
-            t_ns.append(stamp)
+            t_ns.append(log_time)
+            stamps.append(msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec)
             pos.extend(msg.position)
             vel.extend(msg.velocity)
             for values in safety.values():
@@ -255,7 +258,7 @@ def load_run(path: str | Path) -> Run:
                np.frombuffer(ev_k, dtype=np.int8), np.frombuffer(ev_v),
                config.operating.time_step, origin,
                {k: np.frombuffer(v) for k, v in safety.items() if k in seen_safety},
-               lost, reader.complete)
+               lost, reader.complete, np.frombuffer(stamps, dtype=np.int64))
 
 
 def resimulate(run: Run) -> Resimulation:

@@ -24,6 +24,12 @@ from .msgdefs import definition, type_hash
 
 FLUSH_INTERVAL = 0.5  # [s wall] longest stretch of data held in memory
 CHUNK_SIZE = 256 * 1024  # [bytes] uncompressed chunk size that also closes a chunk
+# The MCAP writer keeps one chunk index (about 2.4 kB with this node's 19 channels,
+# measured) per chunk of the open file until it writes the summary: a file is closed and
+# the next begun after this many chunks, so memory stays bounded (about 10 MB) however
+# long a run records; at real time that is a file every 34 min, unthrottled every ~1 GB
+MAX_CHUNKS_PER_FILE = 4096
+MESSAGE_OVERHEAD = 31  # [bytes] an MCAP message record's header (opcode, length, fields)
 ROS_DISTRO = "jazzy"
 
 
@@ -54,11 +60,13 @@ class BagWriter:
     :param split_duration: start a new file once the current one spans this many seconds of
         log time (0: never); every file repeats the schemas, channels and metadata, so each
         stands alone
+    :param max_chunks: start a new file after this many chunks (bounds the memory of the
+        chunk index the MCAP summary needs; MAX_CHUNKS_PER_FILE)
     """
 
     def __init__(self, folder: str | Path, metadata: dict[str, dict[str, str]] | None = None,
                  flush_interval: float = FLUSH_INTERVAL, split_size: int = 0,
-                 split_duration: float = 0.0) -> None:
+                 split_duration: float = 0.0, max_chunks: int = MAX_CHUNKS_PER_FILE) -> None:
         self.folder = Path(folder)
         try:
             if self.folder.exists() and not self.folder.is_dir():
@@ -77,6 +85,7 @@ class BagWriter:
         self.flush_interval = flush_interval
         self.split_size = int(split_size)
         self.split_duration_ns = int(split_duration * 1e9)
+        self.max_chunks = max_chunks
         self._topics: dict[str, dict] = {}
         self._definitions: dict[str, bytes] = {}
         self.files: list[dict] = []
@@ -103,6 +112,8 @@ class BagWriter:
         except OSError as exc:
             raise RecordingError(f"cannot create {self.folder / name}: {exc}") from exc
         self.files.append({"path": name, "first": None, "last": None, "count": 0})
+        self._chunks = 0  # chunks closed in this file (an estimate: see MAX_CHUNKS_PER_FILE)
+        self._chunk_bytes = 0  # message bytes since the last flush
         self._channels: dict[str, int] = {}
         for topic in self._topics:
             self._register(topic)
@@ -138,6 +149,8 @@ class BagWriter:
         current = self.files[-1]
         if not current["count"]:
             return False
+        if self._chunks + self._chunk_bytes // CHUNK_SIZE >= self.max_chunks:
+            return True
         if self.split_size and self._stream.tell() >= self.split_size:
             return True
         return bool(self.split_duration_ns
@@ -155,6 +168,7 @@ class BagWriter:
             entry = self._topics[topic]
             self._writer.add_message(self._channels[topic], log_time_ns, data, log_time_ns,
                                      entry["count"])
+            self._chunk_bytes += len(data) + MESSAGE_OVERHEAD
             entry["count"] += 1
             self.count += 1
             current = self.files[-1]
@@ -180,6 +194,9 @@ class BagWriter:
         except OSError as exc:
             raise RecordingError(f"writing {self.folder / self.file_name} failed: {exc}") from exc
         self._last_flush = time.monotonic()
+        # chunks closed so far in this file: the flushed ones and those the size closed
+        self._chunks += 1 + self._chunk_bytes // CHUNK_SIZE
+        self._chunk_bytes = 0
 
     def _finish_file(self, extra: dict[str, dict[str, str]] | None = None) -> None:
         for name, data in (extra or {}).items():

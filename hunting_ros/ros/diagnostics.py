@@ -92,6 +92,12 @@ def values(speed: float, axle_load: float, model: str, contact: str, track: str,
     return out
 
 
+def starting(case: str) -> str:
+    """The message while the kernels load."""
+    return (f"starting: loading the {case} kernels (compiling them on a first start only; "
+            "`hunting warmup` does it ahead)")
+
+
 def status_name(node_name: str) -> str:
     """The status name of a node (its fully qualified name: two nodes in two namespaces
     are told apart).

@@ -17,7 +17,7 @@ from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescri
 from rcl_interfaces.msg import ParameterType as PT
 from rclpy.parameter import Parameter
 
-from ..model.schema import ROS_BUILTIN, SCHEMA, ParameterError, Spec, spec, validate
+from ..model.schema import SCHEMA, ParameterError, Spec, ros_builtin, spec, validate
 
 ROS_TYPE = {"float": PT.PARAMETER_DOUBLE, "int": PT.PARAMETER_INTEGER,
             "bool": PT.PARAMETER_BOOL, "choice": PT.PARAMETER_STRING,
@@ -66,7 +66,7 @@ def start_values(overrides: dict[str, Parameter]) -> dict[str, Any]:
     :raises ParameterError: an unknown name in the overrides (a typo in a params file is
         not silently ignored) or a bad value, naming it
     """
-    unknown = sorted(set(overrides) - {s.name for s in SCHEMA} - ROS_BUILTIN)
+    unknown = sorted(n for n in set(overrides) - {s.name for s in SCHEMA} if not ros_builtin(n))
     if unknown:
         spec(unknown[0])  # raises, naming the first
     values = {}
@@ -78,7 +78,7 @@ def start_values(overrides: dict[str, Parameter]) -> dict[str, Any]:
 
 def refusal(name: str, value: Any) -> str | None:
     """Why setting ``name`` to ``value`` at run time is refused (None: it is accepted)."""
-    if name in ROS_BUILTIN:
+    if ros_builtin(name):
         return None
     try:
         entry = spec(name)

@@ -4,7 +4,9 @@ replay_node: republishes a recording with its original timing (DESIGN.md section
 Payload bytes go out unchanged (raw CDR), each topic with its recorded QoS. Parameters:
 ``bag`` (folder or .mcap), ``rate`` (1.0 = recorded timing), ``loop``, ``start_offset`` [s
 into the recording], ``topics`` (comma list; empty = all), ``publish_clock`` (recorded
-log time on /clock). A thread paces the messages on the steady clock; the executor keeps
+log time on /clock), ``skip_commands`` (leave out cmd/...; replayed beside a live
+sim_node they command it, as ``ros2 bag play``'s do). Only topics with messages to replay
+are advertised. A thread paces the messages on the steady clock; the executor keeps
 serving parameter and discovery traffic.
 """
 
@@ -22,6 +24,7 @@ from rosgraph_msgs.msg import Clock as ClockMsg
 
 from ..recording import RecordingError
 from ..recording.reader import read_bag
+from ..recording.topics import topic_of
 from .qos import message_class, qos_from_metadata
 
 ACK_TIMEOUT = 2.0  # [s wall] per topic, for the subscribers to acknowledge the last messages
@@ -39,9 +42,11 @@ class ReplayNode(Node):
             "start_offset": "skip this much of the recording [s]",
             "topics": "comma-separated topics to replay; empty = all",
             "publish_clock": "publish the recorded log time on /clock [-]",
+            "skip_commands": "leave out the command topics (cmd/...): replayed beside a "
+                             "live sim_node they would command it, as ros2 bag play's do [-]",
         }
         defaults = {"bag": "", "rate": 1.0, "loop": False, "start_offset": 0.0, "topics": "",
-                    "publish_clock": False}
+                    "publish_clock": False, "skip_commands": False}
         for name, default in defaults.items():
             self.declare_parameter(name, default, ParameterDescriptor(
                 description=describe[name], read_only=True))
@@ -55,12 +60,16 @@ class ReplayNode(Node):
         for line in rec.lost:
             self.get_logger().warning(f"recording damage: {line}")
         wanted = {t.strip() for t in get("topics").split(",") if t.strip()}
+        skip_commands = bool(get("skip_commands"))
         self.clock_pub = (self.create_publisher(ClockMsg, "/clock", 10)
                           if get("publish_clock") else None)
         self.pubs = {}
         for cid, channel in rec.channels.items():
             if (wanted and channel.topic not in wanted) or (
                     self.clock_pub is not None and channel.topic == "/clock"):
+                continue
+            entry = topic_of(channel.topic)
+            if skip_commands and entry is not None and entry.direction == "in":
                 continue
             schema = rec.schemas.get(channel.schema_id)
             if schema is None:
@@ -78,6 +87,11 @@ class ReplayNode(Node):
             raise RecordingError(f"nothing to replay in {get('bag')} (topics {wanted or 'all'})")
         first = self.messages[0].log_time + int(float(get("start_offset")) * 1e9)
         self.messages = [m for m in self.messages if m.log_time >= first]
+        # advertise only what will be published: a topic whose channel holds no message
+        # (e.g. no command was given during the run) gets no publisher
+        used = {m.channel_id for m in self.messages}
+        for cid in [c for c in self.pubs if c not in used]:
+            self.destroy_publisher(self.pubs.pop(cid))
         self.loop = bool(get("loop"))
         self.finished = threading.Event()
         self.published = 0
@@ -86,8 +100,9 @@ class ReplayNode(Node):
         # default 5 ms switch interval
         sys.setswitchinterval(min(sys.getswitchinterval(), 0.0005))
         self._thread = threading.Thread(target=self._play, daemon=True)
+        names = sorted(rec.channels[c].topic for c in self.pubs)
         self.get_logger().info(f"replaying {len(self.messages)} messages on {len(self.pubs)} "
-                               f"topics at rate {self.rate:g}")
+                               f"topics at rate {self.rate:g}: {', '.join(names)}")
         self._thread.start()
 
     def _play(self) -> None:

@@ -23,10 +23,12 @@ from __future__ import annotations
 import datetime
 import os
 import sys
+import threading
 import time
 
 from rcl_interfaces.msg import SetParametersResult
 from rclpy.clock import Clock, ClockType
+from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.serialization import serialize_message
@@ -64,10 +66,8 @@ class SimNode(Node):
             self.declare_parameter(entry.name, values[entry.name], descriptor(entry),
                                    ignore_override=True)
         self.settings = self.config.node
-        self.stepper = Stepper(self.config)
         self.dt = self.config.operating.time_step
         self._dt_ns = int(round(self.dt * 1e9))
-        self.origin_ns = time.time_ns()  # sim time 0 on the ROS time line
         rate = self.settings.publish_rate
         self._steps_per_publish = max(1, int(round(1.0 / (rate * self.dt))))
         if abs(self._steps_per_publish * self.dt * rate - 1.0) > 1e-6:
@@ -92,29 +92,34 @@ class SimNode(Node):
         self._last_contact = -float("inf")  # sim time of the last flange contact [s]
         self._alarm = False
         self._level = None  # /diagnostics level last published
-        self._snapshot: Snapshot = self.stepper.snapshot()
-        try:
-            self._safety = SafetyMonitor(self.config, self._steps_per_publish * self.dt,
-                                         self.stepper.speed, self.stepper.axle_load)
-        except ValueError as exc:
-            raise ParameterError(f"`publish_rate` {rate:g} Hz is too low for the "
-                                 f"instability criterion: {exc}") from None
         self._sample: SafetySample | None = None
-        self._markers = WheelsetMarkers(self.config.wheelset.a, self.config.wheelset.r0,
-                                        self.settings.marker_force_scale)
-        self._make_interfaces()
         self._recorder: BagWriter | None = None
         self._recorder_state = "off"
-        self._window = (time.monotonic(), 0)
         self._achieved = float("nan")
-        if self.settings.record:
-            self._open_recorder(values)
+        self._ready = False  # the model is built: commands and parameter sets apply
         self.add_pre_set_parameters_callback(self._pre_set_parameters)
         self.add_on_set_parameters_callback(self._on_set_parameters)
         self.add_post_set_parameters_callback(self._post_set_parameters)
         self._steady = Clock(clock_type=ClockType.STEADY_TIME)
+        # publishers and the parameter services exist before the kernels are loaded (on a
+        # first start: compiled, tens of seconds), and /diagnostics says what is going on
+        self._make_publishers()
+        self._build_model()
+        self._snapshot: Snapshot = self.stepper.snapshot()
+        self._markers = WheelsetMarkers(self.config.wheelset.a, self.config.wheelset.r0,
+                                        self.settings.marker_force_scale)
+        # time: stepping starts now; stamps and /clock are origin + sim time + the wall
+        # time the run did not step (dropped backlog, holds), log times origin + sim time
+        self.origin_ns = time.time_ns()
+        self._stamp_offset_ns = 0
+        self._anchor_wall: float | None = None
+        self._window = (time.monotonic(), 0)
+        self._make_subscriptions()
+        if self.settings.record:
+            self._open_recorder(values)
         self._tick_period = min(1.0 / rate, 0.01)
         self._anchor()
+        self._ready = True
         self._timer = self.create_timer(self._tick_period, self._on_tick, clock=self._steady)
         self._diag_timer = self.create_timer(1.0 / self.settings.diagnostics_rate,
                                              self._publish_diagnostics, clock=self._steady)
@@ -128,6 +133,65 @@ class SimNode(Node):
             f"publishing at {1.0 / (self._steps_per_publish * self.dt):g} Hz, real-time "
             f"factor {self._rtf:g}")
 
+    def _build_model(self) -> None:
+        """The stepper and the running-safety monitor, their compiled kernels loaded (or,
+        on a first start, compiled) in a thread while this node spins on its own: its
+        parameter services answer and /diagnostics says what it is waiting for.
+        """
+        opt = self.config.options
+        case = f"{opt.model} {opt.contact}"
+        self.get_logger().info(f"loading the {case} kernels (a first start compiles them, "
+                               "20-40 s; `hunting warmup` does it ahead)")
+        built: dict = {}
+        done = threading.Event()
+
+        def build() -> None:
+            try:
+                stepper = Stepper(self.config)
+                built["compiled"] = stepper.warm_up()
+                built["stepper"] = stepper
+                built["safety"] = SafetyMonitor(self.config, self._steps_per_publish * self.dt,
+                                                stepper.speed, stepper.axle_load)
+            except BaseException as exc:  # re-raised below, in the node's thread
+                built["error"] = exc
+            finally:
+                done.set()
+        start = time.monotonic()
+        thread = threading.Thread(target=build, name="sim_node kernels", daemon=True)
+        thread.start()
+        executor = SingleThreadedExecutor(context=self.context)
+        executor.add_node(self)
+        beat = self.create_timer(1.0 / self.settings.diagnostics_rate,
+                                 lambda: self._publish_starting(case, start),
+                                 clock=self._steady)
+        self._publish_starting(case, start)
+        try:
+            while not done.is_set() and self.context.ok():
+                executor.spin_once(timeout_sec=0.05)
+        finally:
+            self.destroy_timer(beat)
+            executor.remove_node(self)
+            executor.shutdown()
+        thread.join()
+        error = built.get("error")
+        if isinstance(error, ValueError):
+            raise ParameterError(f"`publish_rate` {self.settings.publish_rate:g} Hz is too "
+                                 f"low for the instability criterion: {error}") from None
+        if error is not None:
+            raise error
+        self.stepper, self._safety = built["stepper"], built["safety"]
+        how = "compiled (first start)" if built["compiled"] else "loaded from the cache"
+        self.get_logger().info(f"{case} kernels {how} in {time.monotonic() - start:.1f} s")
+
+    def _publish_starting(self, case: str, start: float) -> None:
+        """/diagnostics while the kernels load: OK, what is awaited and for how long."""
+        self._emit(self.pubs["/diagnostics"], diagnostics.array(
+            self.get_fully_qualified_name(), (diagnostics.OK, diagnostics.starting(case)),
+            {"phase": "starting", "model": self.config.options.model,
+             "contact": self.config.options.contact,
+             "waiting_s": f"{time.monotonic() - start:.1f}"},
+            messages.stamp(time.time_ns())))
+
     # ----- parameters (Jazzy: pre-set coerces and counts, on-set validates, post-set
     # applies and records) -----
     def _refuse(self, reason: str) -> None:
@@ -137,6 +201,9 @@ class SimNode(Node):
 
     def _pre_set_parameters(self, params: list[Parameter]) -> list[Parameter]:
         params = [coerced(p) for p in params]
+        if not self._ready:
+            self._refuse("starting: the kernels are still loading")
+            return params
         for prm in params:
             reason = refusal(prm.name, prm.value)
             if reason:
@@ -144,6 +211,9 @@ class SimNode(Node):
         return params
 
     def _on_set_parameters(self, params: list[Parameter]) -> SetParametersResult:
+        if not self._ready:
+            return SetParametersResult(successful=False, reason="starting: the kernels are "
+                                       "still loading, try again in a few seconds")
         for prm in params:
             reason = refusal(prm.name, prm.value)
             if reason:
@@ -158,6 +228,7 @@ class SimNode(Node):
                 self._safety.operating_point(self.stepper.speed, self.stepper.axle_load,
                                              load_changed=prm.name == "axle_load")
             elif prm.name == "real_time_factor":
+                self._anchor()  # the backlog at the old factor is dropped
                 self._rtf = prm.value
                 self._anchor()
             elif prm.name == "marker_exaggeration":
@@ -167,13 +238,17 @@ class SimNode(Node):
         self.set_parameters([Parameter(name, value=value)])
 
     # ----- interfaces -----
-    def _make_interfaces(self) -> None:
-        """Publishers and subscriptions of the topic table, and the reset service."""
+    def _make_publishers(self) -> None:
+        """The publishers of the topic table."""
         settings = self.settings
         self.pubs = {t.name: self.create_publisher(message_class(t.type), t.name,
                                                    profile(t.qos))
                      for t in OUTPUTS if not t.condition or getattr(settings, t.condition)}
         self.pub_clock = self.pubs.pop("/clock", None)
+        self._tick_messages = messages.TickMessages()
+
+    def _make_subscriptions(self) -> None:
+        """The command subscriptions of the topic table and the reset service."""
         handlers = {"speed": lambda msg: self._command("speed", msg.data),
                     "axle_load": lambda msg: self._command("axle_load", msg.data),
                     "reset": lambda _msg: self.reset("cmd/reset")}
@@ -181,7 +256,6 @@ class SimNode(Node):
                                                     handlers[kind], profile(t.qos))
                      for kind, t in COMMANDS.items()}
         self.create_service(Trigger, "reset", self._on_reset)
-        self._tick_messages = messages.TickMessages()
 
     # ----- recording -----
     def _open_recorder(self, values: dict) -> None:
@@ -229,7 +303,7 @@ class SimNode(Node):
     def _record_command(self, kind: str, value: float | None = None) -> None:
         if self._recorder is not None:
             self._record(self.subs[kind].topic_name,
-                         serialize_message(messages.command(kind, value)), self.now_ns)
+                         serialize_message(messages.command(kind, value)), self.log_ns)
 
     def _emit(self, pub, msg) -> None:
         """Publish ``msg`` and record the very same CDR bytes (no DDS hop in between)."""
@@ -238,7 +312,7 @@ class SimNode(Node):
             return
         data = serialize_message(msg)
         pub.publish(data)
-        self._record(pub.topic_name, data, self.now_ns)
+        self._record(pub.topic_name, data, self.log_ns)
 
     def close_recorder(self) -> None:
         """Finish the bag (summary, metadata.yaml); safe to call twice."""
@@ -260,7 +334,18 @@ class SimNode(Node):
 
     # ----- stepping -----
     def _anchor(self) -> None:
-        self._anchor_wall = time.monotonic()
+        """Start the pacing schedule afresh at now (a lag reset, a hold, a reset, a new
+        factor). The backlog it drops, the steps the schedule wanted but the run did not
+        take, moves the stamps on, so that at factor 1 they stay the wall time each instant
+        was due: `ros2 topic delay` shows the publishing lag, not the time lost.
+        """
+        now = time.monotonic()
+        if self._rtf > 0.0 and self._anchor_wall is not None:
+            behind = (self._anchor_steps + (now - self._anchor_wall) * self._rtf / self.dt
+                      - self._steps)
+            if behind > 0.0:
+                self._stamp_offset_ns += int(round(behind * self._dt_ns))
+        self._anchor_wall = now
         self._anchor_steps = self._steps
 
     @property
@@ -270,7 +355,14 @@ class SimNode(Node):
 
     @property
     def now_ns(self) -> int:
-        """The node's sim time on the ROS time line [ns]: stamps, /clock, log times."""
+        """The ROS time of the instant [ns]: header stamps and /clock (``_anchor``)."""
+        return self.origin_ns + self._steps * self._dt_ns + self._stamp_offset_ns
+
+    @property
+    def log_ns(self) -> int:
+        """The recording's log time of the instant [ns]: origin + sim time, exactly (the
+        re-simulation counts steps on it).
+        """
         return self.origin_ns + self._steps * self._dt_ns
 
     def _on_tick(self) -> None:

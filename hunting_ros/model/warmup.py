@@ -1,0 +1,51 @@
+"""
+Compile every compiled function of every case ahead of use (``hunting warmup``).
+
+numba caches each kernel on disk beside the installed package the first time it runs;
+a node's first start or a first sweep would otherwise spend 5-40 s compiling. The set-up
+step (``.ci/setup``, or by hand after an install) calls :func:`warm_up` once per install.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+
+from .integrate import Stepper, trace, trace_lanes
+from .kernels import KERNELS
+from .params import load_config
+
+
+@dataclass(frozen=True)
+class Warmed:
+    """One case made ready."""
+
+    model: str
+    contact: str
+    seconds: float  # wall time it took
+    compiled: bool  # False: everything was in the cache already
+
+
+def warm_up(progress: Callable[[Warmed], None] | None = None) -> list[Warmed]:
+    """Load or compile the stepper, sampled-run and lane kernels of every case of
+    ``kernels.KERNELS`` (the node, the sweeps, continuation and the linearisation use no
+    others), in table order.
+    """
+    done = []
+    for model, contact in KERNELS:
+        start = time.monotonic()
+        config = load_config(model=model, contact=contact, track_irregularity="none")
+        stepper = Stepper(config)
+        compiled = stepper.warm_up()
+        trace(config, 0.01, 0.005)
+        trace_lanes([config, config.replace(speed=config.operating.speed + 1.0)], 0.01,
+                    0.005, threads=2)
+        kernel = KERNELS[(model, contact)]
+        compiled = compiled or any(bool(f.stats.cache_misses) for f in (
+            kernel.record, kernel.lanes, kernel.rk4))
+        result = Warmed(model, contact, time.monotonic() - start, compiled)
+        done.append(result)
+        if progress:
+            progress(result)
+    return done
