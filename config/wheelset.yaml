@@ -75,6 +75,17 @@
     prudhomme_alpha: 1.0                 # alpha of Prud'homme's limit alpha (10 + P0/3) kN on sum Y (1: locomotives and coaches, 0.85: freight wagons) [-]
     instability_frequency: 0.0           # centre f0 of the instability criterion's band f0 +- 2 Hz; 0 = the linear hunting frequency at the current speed and load [Hz]
     hold_on_derailment: true             # hold the simulation (ERROR) while a wheel's Y/Q exceeds its limit, as a derailment
+    # --- wheel and rail profiles and the track's geometry (docs/PROFILES.md); the seed's cone on knife-edge rails by default ---
+    wheel_profile: cone                  # wheel profile: cone (the seed's, conicity lam), s1002, uic519a, uic519b, uic519h, uic519i (EN 15302 Annex D) or a profile file (two columns in mm, or SIMPACK .prw)
+    wheel_profile_right: ""              # the right wheel's profile if it differs (as wheel_profile); empty = the same
+    rail_profile: knife_edge             # rail profile: knife_edge (the seed's), 60e1, suic519a (EN 15302 Annex D, already inclined 1:20) or a profile file (two columns in mm, or SIMPACK .prr)
+    rail_inclination: 0.025              # rail inclination as a slope (0.025 = 1:40, 0.05 = 1:20; 0 for a profile that comes inclined); not used by the knife edge [-]
+    track_gauge: 1.435                   # track gauge between the gauge points, 14 mm below the rail tops [m]
+    flange_back_spacing: 1.36            # distance between the wheels' flange back faces [m]
+    wheel_radius_left: 0.0               # rolling radius of the left wheel at its taping line; 0 = r0 (with the cone model, whose radii are r0, only 0) [m]
+    wheel_radius_right: 0.0              # rolling radius of the right wheel at its taping line; 0 = r0 [m]
+    lateral_shift_max: 0.012             # the contact-geometry table covers lateral shifts of +- this [m]
+    profile_smoothing: 0.0               # smoothing-spline penalty for measured profile files (0: interpolate the points) [-]
     # --- sim_node settings (the model ignores them) ---
     publish_rate: 100.0                  # output rate in sim time, at most 1/time_step [Hz]
     real_time_factor: 1.0                # sim seconds per wall second; 0 = as fast as possible [-] [run time]

@@ -331,3 +331,78 @@ def ramp_figure(results: Sequence[RampAnalysis], t, y, vy, path, track: str = ""
     fig.tight_layout()
     fig.savefig(path, dpi=100)
     plt.close(fig)
+
+
+def contact_figure(g, inputs, path: str | Path) -> Path:
+    """A contact-geometry table (``results.ContactGeometry``): the left wheel and rail
+    with the contact points of every shift marked on both (coloured by shift), Delta r,
+    the contact angles and the roll against the shift at rail level.
+
+    :param inputs: the ``model.geometry.GeometryInput`` the table was made from
+    """
+    import numpy as np
+
+    fig, axes = plt.subplots(2, 2, figsize=(12, 8.5))
+    ax = axes[0, 0]
+    left, _ = inputs.sides()
+    yw = np.linspace(*inputs.wheel_left.span, 800)
+    wy, wz = left.wheel_points(yw, 0.0, 0.0)
+    centre = int(np.argmin(np.abs(g.shift)))
+    height = g.lift[centre] + 0.5 * (inputs.radius_left + inputs.radius_right)
+    ax.plot(1000 * wy, 1000 * (wz + height), color="tab:blue", lw=1.2, label="left wheel")
+    if left.rail_y is not None:
+        ax.plot(1000 * left.rail_y, 1000 * left.rail_z, color="k", lw=1.2, label="left rail")
+    colours = plt.cm.coolwarm((g.shift - g.shift.min()) / max(np.ptp(g.shift), 1e-12))
+    rail_z = (np.zeros_like(g.rail_y_left) if left.rail_curve is None
+              else left.rail_curve(g.rail_y_left))
+    ax.scatter(1000 * g.rail_y_left, 1000 * rail_z, c=colours, s=6, zorder=3,
+               label="contact points (colour: shift)")
+    ax.set_xlabel("Y [mm] (track, left rail)")
+    ax.set_ylabel("Z [mm]")
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.legend(fontsize=8)
+    ax.set_title("profiles at the centred position", fontsize=9)
+    y = 1000 * g.shift_at_rail
+    for ax, values, label in ((axes[0, 1], 1000 * g.delta_r, "Delta r = r_left - r_right [mm]"),
+                              (axes[1, 1], 1000 * g.roll, "roll [mrad]")):
+        ax.plot(y, values, lw=1.2)
+        ax.set_ylabel(label)
+    axes[1, 0].plot(y, np.degrees(g.angle_left), lw=1.2, label="left")
+    axes[1, 0].plot(y, np.degrees(g.angle_right), lw=1.2, label="right")
+    axes[1, 0].set_ylabel("contact angle [deg]")
+    axes[1, 0].legend(fontsize=8)
+    for ax in (axes[0, 1], axes[1, 0], axes[1, 1]):
+        ax.set_xlabel("lateral shift at rail level [mm]")
+        ax.grid(alpha=0.3)
+        for jump in g.jumps:
+            ax.axvline(1000 * float(np.interp(jump, g.shift, g.shift_at_rail)), color="grey",
+                       ls=":", lw=0.8)
+    fig.suptitle(f"{g.wheel_left} / {g.wheel_right} on {g.rail}, inclination "
+                 f"{g.rail_inclination:g}, gauge {1000 * g.track_gauge:g} mm -- dotted: "
+                 "jumps of the contact point", fontsize=10)
+    fig.tight_layout()
+    path = Path(path)
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+    return path
+
+
+def conicity_figure(c, path: str | Path) -> Path:
+    """Tan gamma_e against amplitude by EN 15302 Annex B and C, 3 mm marked."""
+    fig, ax = plt.subplots(figsize=(7.5, 4.5))
+    ax.plot(1000 * c.amplitude, c.klingel, lw=1.5, label="Annex B (kinematic equation)")
+    ax.plot(1000 * c.amplitude, c.regression, lw=1.0, ls="--",
+            label="Annex C (linear regression)")
+    ax.axvline(3.0, color="grey", ls=":", lw=0.8)
+    ax.plot([3.0], [c.at_3mm], "ko", ms=5, label=f"3 mm: {c.at_3mm:.3f}")
+    ax.set_xlabel("amplitude [mm]")
+    ax.set_ylabel("equivalent conicity tan gamma_e [-]")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    ax.set_title(f"{c.wheel_left} / {c.wheel_right} on {c.rail}, inclination "
+                 f"{c.rail_inclination:g}", fontsize=10)
+    fig.tight_layout()
+    path = Path(path)
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+    return path

@@ -14,6 +14,8 @@ import io
 import math
 from collections.abc import Iterable, Sequence
 
+import numpy as np
+
 from ..model.records import rounded
 from .results import CaseResult, ContinuationCase, CriticalSpeed, RampAnalysis, StabilityMap
 
@@ -286,3 +288,49 @@ def params_json(entries) -> list[dict]:
              "unit": s.unit, "description": s.description, "low": s.low, "high": s.high,
              "low_open": s.low_open, "high_open": s.high_open, "choices": list(s.choices),
              "runtime": s.runtime} for s in entries]
+
+
+# ----- contact geometry and conicity -----
+def contact_summary(g) -> str:
+    """What a contact-geometry table shows first (``results.ContactGeometry``)."""
+    wheels = g.wheel_left if g.wheel_left == g.wheel_right else \
+        f"{g.wheel_left} (left) / {g.wheel_right} (right)"
+    lines = [f"{wheels} on {g.rail}, inclination {g.rail_inclination:g}, gauge "
+             f"{1000 * g.track_gauge:g} mm, flange backs {1000 * g.flange_back_spacing:g} mm:"
+             f" {len(g.shift)} shifts over +-{1000 * max(abs(g.shift)):.1f} mm"]
+    centre = int(np.argmin(np.abs(g.shift)))
+    lines.append(f"  centred: contact at {1000 * g.wheel_y_left[centre]:+.2f} mm on the wheel "
+                 f"(from its taping line), angle {math.degrees(g.angle_left[centre]):.2f} deg")
+    lines.append("  jumps of the contact point at shifts [mm]: "
+                 + (", ".join(f"{1000 * j:+.4f}" for j in g.jumps) or "none"))
+    lines.append("  left flange contact from a shift of "
+                 + ("-" if g.flange_onset is None else f"{1000 * g.flange_onset:.3f}") + " mm")
+    if g.tan_gamma_e_3mm is not None:
+        lines.append(f"  equivalent conicity at 3 mm (EN 15302 Annex B): "
+                     f"{g.tan_gamma_e_3mm:.4f}")
+    return "\n".join(lines)
+
+
+def contact_csv(g) -> str:
+    """One row per shift of the table, SI units."""
+    data = g.to_json()
+    keys = [k for k in data if isinstance(data[k], list) and k != "jumps_m"
+            and len(data[k]) == len(g.shift)]
+    return csv_text(keys, zip(*(data[k] for k in keys)))
+
+
+def conicity_lines(c) -> str:
+    """Tan gamma_e against amplitude, a line per mm (``results.ConicityCurve``)."""
+    lines = [f"{c.wheel_left} / {c.wheel_right} on {c.rail}: equilibrium "
+             f"{1000 * c.equilibrium:+.3f} mm, tan gamma_e at 3 mm {c.at_3mm:.4f}",
+             f"{'amplitude [mm]':>15} {'Annex B':>9} {'Annex C':>9}"]
+    for a, b, r in zip(c.amplitude, c.klingel, c.regression):
+        if abs(1000 * a - round(1000 * a)) < 1e-6:
+            lines.append(f"{1000 * a:15.1f} {b:9.4f} {r:9.4f}")
+    return "\n".join(lines)
+
+
+def conicity_csv(c) -> str:
+    """One row per amplitude."""
+    return csv_text(("amplitude_m", "tan_gamma_e_annex_b", "tan_gamma_e_annex_c"),
+                    zip(c.amplitude, c.klingel, c.regression))

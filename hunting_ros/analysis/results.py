@@ -365,3 +365,64 @@ class RampAnalysis(Record):
         return {"y_over_q": self.y_over_q_exceeded,
                 "track_shift_force": self.track_shift_force_exceeded,
                 "instability_rms": self.instability_exceeded}
+
+
+def _array(values) -> np.ndarray:
+    return np.asarray(values, float)
+
+
+@dataclass(frozen=True)
+class ContactGeometry(Record):
+    """The contact-geometry table of a wheelset on its track (``hunting contact``)."""
+
+    wheel_left: str = key("wheel_profile_left")
+    wheel_right: str = key("wheel_profile_right")
+    rail: str = key("rail_profile")
+    rail_inclination: float = key("rail_inclination")
+    track_gauge: float = key("track_gauge_m")
+    flange_back_spacing: float = key("flange_back_spacing_m")
+    radius_left: float = key("wheel_radius_left_m")
+    radius_right: float = key("wheel_radius_right_m")
+    shift: np.ndarray = key("shift_m", decode=_array)  # of the axle centre
+    shift_at_rail: np.ndarray = key("shift_at_rail_m", decode=_array)
+    delta_r: np.ndarray = key("delta_r_m", decode=_array)  # r_left - r_right
+    roll: np.ndarray = key("roll_rad", decode=_array)
+    lift: np.ndarray = key("lift_m", decode=_array)
+    radius_l: np.ndarray = key("rolling_radius_left_m", decode=_array)
+    radius_r: np.ndarray = key("rolling_radius_right_m", decode=_array)
+    angle_left: np.ndarray = key("contact_angle_left_rad", decode=_array)
+    angle_right: np.ndarray = key("contact_angle_right_rad", decode=_array)
+    wheel_y_left: np.ndarray = key("wheel_contact_left_m", decode=_array)  # local y
+    wheel_y_right: np.ndarray = key("wheel_contact_right_m", decode=_array)
+    rail_y_left: np.ndarray = key("rail_contact_left_m", decode=_array)  # |Y| on track
+    rail_y_right: np.ndarray = key("rail_contact_right_m", decode=_array)
+    wheel_curvature_left: np.ndarray = key("wheel_curvature_left_1pm", decode=_array)
+    wheel_curvature_right: np.ndarray = key("wheel_curvature_right_1pm", decode=_array)
+    rail_curvature_left: np.ndarray = key("rail_curvature_left_1pm", decode=_array)
+    rail_curvature_right: np.ndarray = key("rail_curvature_right_1pm", decode=_array)
+    two_point: np.ndarray = key("two_point_contact", decode=lambda v: np.asarray(v, bool))
+    jumps: tuple[float, ...] = key("jumps_m")  # shifts where a contact point jumps
+    flange_onset: float | None = key("flange_contact_shift_m", default=None)  # left flange
+    tan_gamma_e_3mm: float | None = key("equivalent_conicity_3mm", default=None)
+
+    COLUMNS = ("shift", "shift_at_rail", "delta_r", "roll", "lift", "radius_l", "radius_r",
+               "angle_left", "angle_right", "wheel_y_left", "wheel_y_right", "rail_y_left",
+               "rail_y_right", "wheel_curvature_left", "wheel_curvature_right",
+               "rail_curvature_left", "rail_curvature_right", "two_point")
+
+
+@dataclass(frozen=True)
+class ConicityCurve(Record):
+    """Equivalent conicity against amplitude (``hunting conicity``, EN 15302)."""
+
+    wheel_left: str = key("wheel_profile_left")
+    wheel_right: str = key("wheel_profile_right")
+    rail: str = key("rail_profile")
+    rail_inclination: float = key("rail_inclination")
+    amplitude: np.ndarray = key("amplitude_m", decode=_array)
+    klingel: np.ndarray = key("tan_gamma_e_annex_b", decode=_array)
+    regression: np.ndarray = key("tan_gamma_e_annex_c", decode=_array)
+    at_3mm: float = key("tan_gamma_e_3mm")  # Annex B at 3 mm (EN 14363's value)
+    equilibrium: float = key("equilibrium_shift_m")  # the off-centre running position
+    e0: float = key("e0_m")
+    r0: float = key("r0_m")

@@ -18,6 +18,8 @@ from ..model.params import ParameterError
 from ..recording import RecordingError
 from . import (
     analyze,
+    conicity,
+    contact,
     continuation,
     critical_speed,
     info,
@@ -32,8 +34,8 @@ from . import (
 )
 from .common import Parser
 
-VERBS = (critical_speed, sweep, continuation, stability_map, paper_figures, info, repair, resim,
-         analyze, params, replay, warmup)
+VERBS = (critical_speed, sweep, continuation, stability_map, paper_figures, contact, conicity,
+         info, repair, resim, analyze, params, replay, warmup)
 
 
 def build_parser() -> Parser:

@@ -10,7 +10,8 @@ lateral curvatures of both surfaces (the radii Hertz needs) are taken (docs/PROF
 Frames (REP 103, track): Y left, Z up, the rails' tops at Z = 0, the track centre at Y = 0.
 A wheel profile (``profiles.Profile``: y towards the field side, z up, taping line at 0)
 sits with its flange back face at |Y| = flange_back_spacing / 2 in the wheelset; a rail
-profile is inclined by ``rail_inclination`` (its field side lowered) and placed so that
+profile is inclined by ``rail_inclination`` (canted inwards, its field side up) and placed
+so that
 its gauge point, ``gauge_depth`` below its top on the gauge side, lies at |Y| =
 track_gauge / 2. The seed's knife-edge rail is a single point at |Y| = a.
 
@@ -158,7 +159,8 @@ class Side:
 
 def _placed_rail(rail: Profile, inclination: float, gauge: float, depth: float
                  ) -> tuple[np.ndarray, np.ndarray, object]:
-    """A rail profile inclined about its origin (field side down) and placed with its
+    """A rail profile inclined about its origin (canted inwards: the head leans towards
+    the track centre, its field side up, as a 1:40 rail seat tilts it) and placed with its
     gauge point, ``depth`` below the profile's z = 0 level, at |Y| = gauge / 2, its top
     at Z = 0: samples of |Y|, Z and the spline through them.
 
@@ -170,12 +172,19 @@ def _placed_rail(rail: Profile, inclination: float, gauge: float, depth: float
     further apart each, moving tan gamma_e by up to 0.03). For 60E1 at 1:40 the two
     levels differ by 0.09 mm.
     """
-    angle = -math.atan(inclination)
+    angle = math.atan(inclination)
     c, s = math.cos(angle), math.sin(angle)
     y0 = np.linspace(*rail.span, 4001)
     z0 = rail.height(y0)
     yi, zi = c * y0 - s * z0, s * y0 + c * z0
     top = int(np.argmax(zi))
+    # an inclined head's steep flank may fold back: keep the run, through the top, over
+    # which the section is a function of the lateral position (contact never lies below)
+    rising = np.diff(yi) > 0.0
+    first = top - int(np.argmin(rising[:top][::-1])) if not rising[:top].all() else 0
+    last = top + int(np.argmin(rising[top:])) if not rising[top:].all() else len(yi) - 1
+    yi, zi = yi[first:last + 1], zi[first:last + 1]
+    top -= first
     side = np.nonzero(zi[:top + 1] <= -depth)[0]
     if not side.size:
         raise ProfileError(f"rail {rail.name}: its gauge side does not reach {1000 * depth:g}"
@@ -187,9 +196,6 @@ def _placed_rail(rail: Profile, inclination: float, gauge: float, depth: float
         yg = yi[k] + (-depth - zi[k]) * (yi[k + 1] - yi[k]) / (zi[k + 1] - zi[k])
     placed = gauge / 2.0 - yg + yi
     zi = zi - zi.max()
-    if np.any(np.diff(placed) <= 0):
-        raise ProfileError(f"rail {rail.name} inclined by {inclination:g} folds over: its "
-                           "height is no longer a function of the lateral position")
     return placed, zi, CubicSpline(placed, zi)
 
 
@@ -217,9 +223,9 @@ class GeometryInput:
                                           (-1, self.wheel_right, self.rail_right,
                                            self.radius_right)):
             offset = self.flange_back_spacing / 2.0 - wheel.back
-            if rail.kind == "knife_edge":
-                out.append(Side(wheel, rail, radius, sign, offset, None, None, None,
-                                self.knife_half_distance))
+            if rail.kind == "knife_edge":  # the seed's: the taping line over the knife
+                out.append(Side(wheel, rail, radius, sign, self.knife_half_distance, None,
+                                None, None, self.knife_half_distance))
                 continue
             y, z, curve = _placed_rail(rail, self.rail_inclination, self.track_gauge,
                                        self.gauge_depth)
@@ -360,13 +366,16 @@ def table(inputs: GeometryInput, shift_max: float = 0.012, count: int = 481) -> 
         if moved <= JUMP_SIZE:
             continue
         lo, hi = a, b
-        while hi.shift - lo.shift > JUMP_TOL:
+
+        def apart(p: ContactPoint, q: ContactPoint) -> float:
+            return max(abs(p.wheel_y[k] - q.wheel_y[k]) for k in (0, 1))
+        while hi.shift - lo.shift > JUMP_TOL:  # keep the half the contact moves across
             mid = solve(inputs, 0.5 * (lo.shift + hi.shift), sides, lo.roll)
-            if max(abs(mid.wheel_y[k] - lo.wheel_y[k]) for k in (0, 1)) <= JUMP_SIZE:
+            if apart(mid, lo) <= apart(mid, hi):
                 lo = mid
             else:
                 hi = mid
-        if max(abs(hi.wheel_y[k] - lo.wheel_y[k]) for k in (0, 1)) < 0.5 * JUMP_SIZE:
+        if apart(hi, lo) < 0.5 * JUMP_SIZE:
             continue  # a fast but continuous move of the contact point, not a jump
         if jumps and abs(0.5 * (lo.shift + hi.shift) - jumps[-1]) < 100 * JUMP_TOL:
             continue  # the same jump seen from the next interval

@@ -49,6 +49,9 @@ SECTIONS = (
             "section 11)"),
     Section("safety", "SafetySettings",
             "running safety, EN 14363 / UIC 518 (docs/MODEL.md section 10)"),
+    Section("wheel_rail", "WheelRail",
+            "wheel and rail profiles and the track's geometry (docs/PROFILES.md); the seed's "
+            "cone on knife-edge rails by default"),
     Section("node", "NodeSettings", "sim_node settings (the model ignores them)"),
 )
 SECTION_NAMES = tuple(s.name for s in SECTIONS)
@@ -300,6 +303,32 @@ SCHEMA: tuple[Spec, ...] = (
     _f("polach_friction_decay", "creep", 0.0, "s/m",
        "B of Polach's falling friction mu = mu_0 ((1 - A) exp(-B w) + A), w the slip "
        "speed", 0.0, 100.0, slot="POLACH_B"),
+    # --- wheel/rail profiles and track geometry (model/profiles.py, model/geometry.py) ---
+    Spec("wheel_profile", "wheel_rail", "str", "cone", "",
+         "wheel profile: cone (the seed's, conicity lam), s1002, uic519a, uic519b, uic519h, "
+         "uic519i (EN 15302 Annex D) or a profile file (two columns in mm, or SIMPACK .prw)"),
+    Spec("wheel_profile_right", "wheel_rail", "str", "", "",
+         "the right wheel's profile if it differs (as wheel_profile); empty = the same"),
+    Spec("rail_profile", "wheel_rail", "str", "knife_edge", "",
+         "rail profile: knife_edge (the seed's), 60e1, suic519a (EN 15302 Annex D, already "
+         "inclined 1:20) or a profile file (two columns in mm, or SIMPACK .prr)"),
+    _f("rail_inclination", "wheel_rail", 0.025, "-",
+       "rail inclination as a slope (0.025 = 1:40, 0.05 = 1:20; 0 for a profile that comes "
+       "inclined); not used by the knife edge", 0.0, 0.1),
+    _f("track_gauge", "wheel_rail", 1.435, "m",
+       "track gauge between the gauge points, 14 mm below the rail tops", 1.0, 1.7),
+    _f("flange_back_spacing", "wheel_rail", 1.360, "m",
+       "distance between the wheels' flange back faces", 0.9, 1.7),
+    _f("wheel_radius_left", "wheel_rail", 0.0, "m",
+       "rolling radius of the left wheel at its taping line; 0 = r0 (with the cone model, "
+       "whose radii are r0, only 0)", 0.0, 1.0),
+    _f("wheel_radius_right", "wheel_rail", 0.0, "m",
+       "rolling radius of the right wheel at its taping line; 0 = r0", 0.0, 1.0),
+    _f("lateral_shift_max", "wheel_rail", 0.012, "m",
+       "the contact-geometry table covers lateral shifts of +- this", 0.001, 0.05),
+    _f("profile_smoothing", "wheel_rail", 0.0, "-",
+       "smoothing-spline penalty for measured profile files (0: interpolate the points)",
+       0.0, 1e3),
     # --- running safety ---
     _c("y_over_q_criterion", "safety", "en14363", ("en14363", "nadal"),
        "derailment limit of the 2 m sliding mean of Y/Q: en14363 (y_over_q_limit) or "

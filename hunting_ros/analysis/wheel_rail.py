@@ -1,0 +1,69 @@
+"""
+Wheel/rail contact geometry and equivalent conicity of a configuration, as results
+(``hunting contact``, ``hunting conicity``); the geometry itself is ``model.geometry``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..model.params import Config
+from ..model.wheel_rail import contact_table, equivalent_conicity
+from .results import ConicityCurve, ContactGeometry
+
+FLANGE_ANGLE = 0.7854  # [rad] a contact angle above 45 deg: the contact is on the flange
+
+
+def _names(config: Config) -> tuple[str, str, str]:
+    wr = config.wheel_rail
+    return wr.wheel_profile, wr.wheel_profile_right or wr.wheel_profile, wr.rail_profile
+
+
+def contact_geometry(config: Config) -> ContactGeometry:
+    """The contact-geometry table of ``config`` (section ``wheel_rail``) and what a user
+    reads off it first: the jumps, where the left flange begins to touch (the first
+    positive shift whose left contact angle exceeds 45 deg) and tan gamma_e at 3 mm.
+    """
+    table = contact_table(config)
+    col = table.column
+    shift, angle = col("shift"), col("angle_left")
+    onset = next((float(y) for y, a in zip(shift, angle) if y > 0 and a > FLANGE_ANGLE),
+                 None)
+    try:
+        at3 = equivalent_conicity(config, [0.003], table).at(0.003)
+    except ValueError:  # the table does not reach 3 mm of motion
+        at3 = None
+    inputs = table.inputs
+    left, right, rail = _names(config)
+    return ContactGeometry(
+        left, right, rail, config.wheel_rail.rail_inclination, inputs.track_gauge,
+        inputs.flange_back_spacing, inputs.radius_left, inputs.radius_right, shift,
+        col("shift_at_rail"), col("delta_r"), col("roll"), col("lift"), col("radius_left"),
+        col("radius_right"), angle, col("angle_right"), col("wheel_y_left"),
+        col("wheel_y_right"), col("rail_y_left"), col("rail_y_right"),
+        col("wheel_curvature_left"), col("wheel_curvature_right"),
+        col("rail_curvature_left"), col("rail_curvature_right"), table.two_point(),
+        tuple(table.jumps), onset, at3)
+
+
+def conicity_curve(config: Config, amplitudes=None) -> ConicityCurve:
+    """Tan gamma_e of ``config``'s wheelset at each amplitude [m] (1-10 mm by default),
+    by Annex B and Annex C; amplitudes the table's shift range cannot reach are left out.
+    """
+    from ..model.wheel_rail import CONICITY_AMPLITUDES
+
+    table = contact_table(config)
+    wanted = CONICITY_AMPLITUDES if amplitudes is None else np.asarray(amplitudes, float)
+    reached = []
+    for amplitude in wanted:
+        try:
+            equivalent_conicity(config, [amplitude], table)
+        except ValueError:
+            break
+        reached.append(amplitude)
+    result = equivalent_conicity(config, reached, table)
+    left, right, rail = _names(config)
+    return ConicityCurve(left, right, rail, config.wheel_rail.rail_inclination,
+                         result.amplitude, result.klingel, result.regression,
+                         result.at(0.003) if reached and reached[-1] >= 0.003 else np.nan,
+                         result.equilibrium, result.e0, result.r0)

@@ -1,0 +1,207 @@
+"""Wheel/rail profiles, the contact-geometry solver and equivalent conicity (issue 20):
+EN 15302's reference cases, the seed's cone on knife-edge rails, symmetry, bad input.
+"""
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from hunting_ros.model import load_config, profiles
+from hunting_ros.model.conicity import DeltaR, conicity
+from hunting_ros.model.geometry import GeometryInput, solve, table
+from hunting_ros.model.params import ParameterError
+from hunting_ros.model.wheel_rail import (
+    EN15302_CASES,
+    contact_table,
+    equivalent_conicity,
+    geometry_input,
+)
+
+DATA = Path(__file__).resolve().parent / "data"
+# the y grids of EN 15302 Annex E's Delta r tables [mm]
+GRIDS = {"E1": (-6.8, 6.8), "E2": (-6.8, 6.8), "E3": (-6.8, 6.8), "E4": (-7.1, 7.1),
+         "E5": (-6.8, 6.8), "E6": (-6.9, 6.8), "E7": (-6.8, 6.7), "E8": (-7.1, 7.0),
+         "E9": (-6.8, 6.8)}
+# the only amplitudes [mm] outside Annex F's band, each at a jump of Delta r (two-point
+# contact) that this solver places 0.02-0.1 mm from the standard's (docs/PROFILES.md)
+AT_JUMPS = {"E3": {2.5, 2.6}}
+
+
+def _reference(case: str) -> np.ndarray:
+    """Amplitude [mm], tan gamma_e, upper and lower limit of Annex F (ben_E<k>.dat)."""
+    return np.loadtxt(DATA / "en15302" / f"ben_{case}.dat")[:, :4]
+
+
+@pytest.mark.parametrize("case", list(GRIDS))
+def test_annex_b_integration_reproduces_annex_e_from_its_own_delta_r(case):
+    """The kinematic-equation integration (Annex B) on the standard's own Delta r table
+    gives its tan gamma_e within Annex F's band at every amplitude the table reaches,
+    and within 0.007 of it (the reference is printed to 0.001).
+    """
+    lo, hi = GRIDS[case]
+    text = (DATA / "en15302" / f"dr_ce_{case}.dat").read_text().split()
+    y = np.round(np.arange(lo, hi + 0.05, 0.1), 6) / 1000
+    f = DeltaR(y, np.array([float(v) for v in text]) / 1000)
+    ref = _reference(case)
+    checked = 0
+    for amplitude, value, upper, lower in ref:
+        try:
+            got = conicity(f, [amplitude / 1000], 0.75, 0.46).klingel[0]
+        except ValueError:  # beyond the table's reach: the profile test covers it
+            break
+        assert lower - 1e-9 <= got <= upper + 1e-9, (case, amplitude, got, value)
+        assert abs(got - value) < 0.007, (case, amplitude, got, value)
+        checked += 1
+    assert checked >= 40
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("case", list(EN15302_CASES))
+def test_en15302_reference_cases_from_the_profiles(case):
+    """EN 15302 Annex E from the Annex D profiles: tan gamma_e within Annex F's tolerance
+    band at every amplitude from 1 to 7.5 mm in 0.1 mm steps (but the listed amplitudes
+    at a jump), and within 0.02 on the median.
+    """
+    config = EN15302_CASES[case].config()
+    ref = _reference(case)
+    result = equivalent_conicity(config, ref[:, 0] / 1000)
+    outside = {round(a, 1) for a, got, upper, lower in zip(ref[:, 0], result.klingel,
+                                                           ref[:, 2], ref[:, 3])
+               if not lower - 1e-9 <= got <= upper + 1e-9}
+    assert outside <= AT_JUMPS.get(case, set()), (case, sorted(outside))
+    assert np.median(np.abs(result.klingel - ref[:, 1])) < 0.02
+
+
+def test_a_cone_on_knife_edges_is_the_seeds_geometry():
+    """The seed's cone (lam 0.05) on knife-edge rails: Delta r = 2 lam y at rail level,
+    the roll of seed Eq. 22 (lam y / (a - lam r0) at the axle) to 1e-9 over +-10 mm, the
+    contact angle atan(lam), and tan gamma_e = lam at every amplitude (1e-7: the exact
+    geometry's Delta r leaves 2 lam y by 1e-9 m at 10 mm, second order in the roll).
+    """
+    config = load_config(lam=0.05, lateral_shift_max=0.010)
+    ws = config.wheelset
+    contacts = contact_table(config, 201)
+    y = contacts.column("shift")
+    assert np.max(np.abs(contacts.column("delta_r")
+                         - 2 * ws.lam * contacts.column("shift_at_rail"))) < 1e-9
+    assert np.max(np.abs(contacts.column("roll") - ws.lam * y / (ws.a - ws.lam * ws.r0))) \
+        < 1e-9
+    assert np.max(np.abs(contacts.column("angle_left") - math.atan(ws.lam))) < 1e-12
+    assert contacts.jumps == ()
+    result = equivalent_conicity(config, np.arange(1.0, 9.01, 0.5) / 1000, contacts)
+    assert np.max(np.abs(result.klingel - ws.lam)) < 1e-7
+    assert np.max(np.abs(result.regression - ws.lam)) < 1e-7
+
+
+def test_symmetric_combinations_give_odd_delta_r_and_even_angles():
+    """S1002 on 60E1 1:40: Delta r(-y) = -Delta r(y) and the left angle at y is the right
+    one at -y (to 1e-9 m and 1e-7 rad), and the centred contact lies on the tread.
+    """
+    config = load_config(wheel_profile="s1002", rail_profile="60e1", lateral_shift_max=0.008)
+    contacts = contact_table(config, 161)
+    grid = contacts.points[:0]
+    by = {round(p.shift, 10): p for p in contacts.points}
+    pairs = [(p, by[round(-p.shift, 10)]) for p in contacts.points
+             if round(-p.shift, 10) in by]
+    assert len(pairs) >= 161 and not grid
+    for p, q in pairs:
+        assert abs(p.delta_r + q.delta_r) < 1e-9, p.shift
+        assert abs(p.angle[0] - q.angle[1]) < 1e-7, p.shift
+    centre = by[0.0]
+    assert abs(centre.wheel_y[0]) < 0.01 and centre.angle[0] < math.radians(5)
+
+
+def test_shipped_s1002_is_the_standards_and_60e1_is_upright():
+    """The analytic S1002 lies on CONTACT's Manchester-benchmark S1002 points to 2e-5 mm;
+    the 60E1 head, un-canted from the benchmark's UIC60 (canted 1:40), is symmetric.
+    """
+    points = profiles.read_points(DATA / "mbench_s1002_v3.prw", "wheel")
+    s1002 = profiles.load("s1002", "wheel")
+    inside = (points.y > -0.0695) & (points.y < 0.0595)
+    assert np.max(np.abs(points.z[inside] - s1002.height(points.y[inside]))) < 2e-8
+    raw = profiles.read_points(profiles.DATA / "uic60_mbench_v3.prr", "rail")
+    _, _, angle = profiles.uncant(raw.y, raw.z)
+    assert angle == pytest.approx(-1 / 40, rel=1e-3)
+    rail = profiles.load("60e1", "rail")
+    y = np.linspace(0.001, 0.030, 30)
+    assert np.max(np.abs(rail.height(y) - rail.height(-y))) < 2e-6
+
+
+def _write(path: Path, rows) -> Path:
+    path.write_text("\n".join(f"{a} {b}" for a, b in rows) + "\n")
+    return path
+
+
+@pytest.mark.parametrize("rows,needle", [
+    pytest.param([(x, 0.0) for x in range(-60, 60, 10)][:3] + [("nan", 0.0)]
+                 + [(x, 0.0) for x in range(0, 60, 10)], "not a number", id="nan"),
+    pytest.param([(x, 0.0) for x in (-60, -40, -50, -30, -20, -10, 0, 10, 20)],
+                 "goes back at point 3", id="unsorted"),
+    pytest.param([(x / 1000, 0.0) for x in range(-60, 60, 10)], "in metres", id="metres"),
+    pytest.param([(0.0, 0.0), (1.0, 0.0)], "2 points", id="too-few"),
+])
+def test_bad_profile_files_are_named(tmp_path, rows, needle):
+    """NaN, unsorted or folding points, a file in metres, too few points: one error
+    naming the file and the value.
+    """
+    path = _write(tmp_path / "bad.txt", rows)
+    with pytest.raises(ParameterError, match=needle) as info:
+        profiles.read_points(path, "wheel")
+    assert "bad.txt" in str(info.value)
+
+
+def test_a_track_that_does_not_fit_is_named():
+    """A flange-back spacing that does not fit the gauge, and a gauge so wide that the
+    wheel never meets its rail: errors naming the value.
+    """
+    with pytest.raises(ParameterError, match="does not fit"):
+        geometry_input(load_config(wheel_profile="s1002", rail_profile="60e1",
+                                   track_gauge=1.35, flange_back_spacing=1.36)).sides()
+    wide = geometry_input(load_config(wheel_profile="s1002", rail_profile="60e1",
+                                      track_gauge=1.6))
+    with pytest.raises(ParameterError, match="does not meet its rail|no roll angle"):
+        solve(wide, 0.0)
+
+
+def test_a_missing_profile_names_itself():
+    """An unknown profile name (no such file): the error lists the shipped ones."""
+    with pytest.raises(ParameterError, match="neither a shipped profile.*s1002"):
+        geometry_input(load_config(wheel_profile="/no/such/wheel.txt",
+                                   rail_profile="60e1"))
+
+
+def test_cli_contact_and_conicity_write_their_files(tmp_path, capsys):
+    """`hunting contact` and `hunting conicity` on S1002/60E1: text, JSON, CSV and PNG."""
+    import json
+
+    from hunting_ros.cli import main
+
+    common = ["--set", "wheel_profile=s1002", "--set", "rail_profile=60e1",
+              "--set", "lateral_shift_max=0.008"]
+    assert main(["contact", *common, "--json", str(tmp_path / "c.json"), "--csv",
+                 str(tmp_path / "c.csv"), "--plot", str(tmp_path / "c.png")]) == 0
+    assert "equivalent conicity at 3 mm" in capsys.readouterr().out
+    data = json.loads((tmp_path / "c.json").read_text())
+    assert len(data["shift_m"]) == len(data["delta_r_m"]) > 100
+    assert (tmp_path / "c.png").read_bytes()[:4] == b"\x89PNG"
+    assert main(["conicity", *common, "--amplitude-max", "5", "--json",
+                 str(tmp_path / "k.json"), "--csv", str(tmp_path / "k.csv")]) == 0
+    curve = json.loads((tmp_path / "k.json").read_text())
+    assert curve["amplitude_m"][0] == pytest.approx(0.001)
+    assert 0.05 < curve["tan_gamma_e_3mm"] < 0.5
+    assert len((tmp_path / "k.csv").read_text().splitlines()) == 1 + len(curve["amplitude_m"])
+
+
+def test_table_counts_and_two_point_flags():
+    """A table has its grid rows plus two per located jump; rows at a jump are flagged
+    two-point or moved apart by more than a millimetre.
+    """
+    inputs = GeometryInput(profiles.load("uic519h", "wheel"), profiles.load("uic519h", "wheel"),
+                           profiles.load("suic519a", "rail"), profiles.load("suic519a", "rail"),
+                           0.46, 0.46)
+    contacts = table(inputs, 0.004, 81)
+    assert len(contacts.points) == 81 + 2 * len(contacts.jumps)
+    assert len(contacts.jumps) == 2
+    assert contacts.jumps[0] == pytest.approx(-contacts.jumps[1], abs=1e-7)
