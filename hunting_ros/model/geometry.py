@@ -58,7 +58,8 @@ class Side:
     rail_curve: object  # Z(|Y|) of the placed rail (spline), or None
     knife: float  # |Y| of a knife-edge rail
     samples: np.ndarray | None = None  # the wheel's local y of the coarse search [m]
-    sample_heights: np.ndarray | None = None  # the wheel's z there [m]
+    sample_hat_y: np.ndarray | None = None  # their |lateral| in the wheelset [m]
+    sample_hat_z: np.ndarray | None = None  # and height below the axle, -(R - z) [m]
     rail_grid: tuple | None = None  # start, step, Z, dZ/dY: the rail on a fine uniform
     #                                 grid, cubic Hermite between (the coarse search)
 
@@ -95,9 +96,15 @@ class Side:
                                      f"knife-edge rail at a shift of {1000 * shift:.3f} mm"
                                      ) from None
             return float(self.wheel_points(yw, roll, shift)[1]), float(yw), math.inf
-        yw = self.samples
-        y, z = self.wheel_points(yw, roll, shift, self.sample_heights)
-        y = self.sign * y
+        # the samples that can lie over the rail head (the wheel moves with the shift)
+        reach = abs(shift) + 2e-3
+        first, last = np.searchsorted(self.sample_hat_y, (self.rail_y[0] - reach,
+                                                          self.rail_y[-1] + reach))
+        yw = self.samples[first:last]
+        hat_y, hat_z = self.sample_hat_y[first:last], self.sample_hat_z[first:last]
+        c, s = math.cos(roll), math.sin(roll)
+        y = self.sign * shift + hat_y * c - self.sign * hat_z * s  # |Y| on the track
+        z = self.sign * hat_y * s + hat_z * c
         start, step, heights, slopes = self.rail_grid
         inside = (y >= self.rail_y[0]) & (y <= self.rail_y[-1])
         if not inside.any():
@@ -119,7 +126,13 @@ class Side:
         # the exact minimum of every local minimum near contact (a second one within
         # 0.1 mm of it is a candidate for two-point contact)
         interior = ((g[1:-1] <= g[:-2]) & (g[1:-1] <= g[2:]) & (g[1:-1] < g[k] + 1e-4))
-        minima = list(np.nonzero(interior)[0] + 1) or [k]
+        # one candidate per 2 mm stretch (a flat, conformal contact has many shallow
+        # sample minima at the roundoff level): the global one, then the lowest of each
+        # stretch farther away
+        minima = [k]
+        for j in sorted(np.nonzero(interior)[0] + 1, key=lambda i: g[i]):
+            if all(abs(yw[j] - yw[m]) > 2e-3 for m in minima):
+                minima.append(j)
         values = [self._refine(yw, j, roll, shift) for j in minima]
         gap, at = min(values)
         second = min((v[0] for v in values if abs(v[1] - at) > 2e-3), default=math.inf)
@@ -232,8 +245,8 @@ class GeometryInput:
             samples = np.arange(*wheel.span, WHEEL_STEP)
             fine = np.arange(y[0], y[-1], RAIL_STEP)
             out.append(Side(wheel, rail, radius, sign, offset, y, z, curve, 0.0, samples,
-                            wheel.height(samples), (float(fine[0]), RAIL_STEP, curve(fine),
-                                                    curve(fine, 1))))
+                            offset + samples, -(radius - wheel.height(samples)),
+                            (float(fine[0]), RAIL_STEP, curve(fine), curve(fine, 1))))
         if self.flange_back_spacing >= self.track_gauge:
             raise ParameterError(f"`flange_back_spacing` {self.flange_back_spacing:g} m does "
                                  f"not fit inside the track gauge {self.track_gauge:g} m")
@@ -314,9 +327,9 @@ def _secant(f, guess: float, step: float = 1e-6) -> float | None:
             return None
         a, fa, b = b, fb, c
         fb = f(b)
-        if abs(b - a) < 1e-14:
+        if abs(b - a) < 1e-13:
             return b
-    return b if abs(fb) < 1e-13 else None
+    return b if abs(fb) < 1e-12 else None
 
 
 @dataclass(frozen=True)
