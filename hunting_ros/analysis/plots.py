@@ -25,6 +25,16 @@ from .results import (  # noqa: E402
     SweepPoint,
 )
 
+
+def _save(fig, path: str | Path, dpi: int) -> Path:
+    """Lay out, write as PNG and close a figure."""
+    fig.tight_layout()
+    path = Path(path)
+    fig.savefig(path, dpi=dpi)
+    plt.close(fig)
+    return path
+
+
 _COLOURS = ["tab:blue", "tab:red", "tab:green", "tab:purple", "tab:orange", "tab:brown",
             "tab:pink", "tab:gray", "tab:olive", "tab:cyan"]
 
@@ -79,11 +89,7 @@ def bifurcation_figure(results: Sequence[CaseResult], path: str | Path, title: s
     fig.suptitle((title + "\n" if title else "") + "filled: small disturbance, open: large; "
                  "x: not converged (bound); dots: Poincare peaks; dotted: linear V_cr",
                  fontsize=10)
-    fig.tight_layout()
-    path = Path(path)
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return _save(fig, path, 110)
 
 
 def phase_portrait_figure(portraits: Sequence[tuple[str, Portrait]], path: str | Path,
@@ -105,11 +111,7 @@ def phase_portrait_figure(portraits: Sequence[tuple[str, Portrait]], path: str |
         ax.set_xlabel("psi [mrad]")
         ax.set_ylabel("psi_dot [rad/s]")
     fig.suptitle(title, fontsize=11)
-    fig.tight_layout()
-    path = Path(path)
-    fig.savefig(path, dpi=80)
-    plt.close(fig)
-    return path
+    return _save(fig, path, 80)
 
 
 _SPECIAL_MARKERS = {"hopf": ("o", "Hopf"), "fold": ("s", "fold"),
@@ -201,11 +203,7 @@ def continuation_figure(cases: Sequence[ContinuationCase], path: str | Path, tit
         else ""
     fig.suptitle((title + "\n" if title else "") + "continuation: stable solid, unstable "
                  "dashed (equilibrium at y = 0)" + overlay, fontsize=10)
-    fig.tight_layout()
-    path = Path(path)
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return _save(fig, path, 110)
 
 
 def map_figure(result: StabilityMap, path: str | Path, title: str = "") -> Path:
@@ -257,11 +255,7 @@ def map_figure(result: StabilityMap, path: str | Path, title: str = "") -> Path:
         fig.text(0.01, 0.01, "white: no critical speed in the search range", fontsize=7)
     fig.suptitle((title + "\n" if title else "") + f"{result.model} {result.contact}, "
                  "seed's perfect track", fontsize=10)
-    fig.tight_layout()
-    path = Path(path)
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return _save(fig, path, 110)
 
 
 def ramp_figure(results: Sequence[RampAnalysis], t, y, vy, path, track: str = "",
@@ -328,9 +322,7 @@ def ramp_figure(results: Sequence[RampAnalysis], t, y, vy, path, track: str = ""
              if results else "ramp recording")
     fig.suptitle(title + " -- dashed: linear critical speed, dotted: "
                  "nonlinear (on the way down), dash-dot: EN 14363 limits", fontsize=10)
-    fig.tight_layout()
-    fig.savefig(path, dpi=100)
-    plt.close(fig)
+    _save(fig, path, 100)
 
 
 def contact_figure(g, inputs, path: str | Path) -> Path:
@@ -380,11 +372,7 @@ def contact_figure(g, inputs, path: str | Path) -> Path:
     fig.suptitle(f"{g.wheel_left} / {g.wheel_right} on {g.rail}, inclination "
                  f"{g.rail_inclination:g}, gauge {1000 * g.track_gauge:g} mm -- dotted: "
                  "jumps of the contact point", fontsize=10)
-    fig.tight_layout()
-    path = Path(path)
-    fig.savefig(path, dpi=100)
-    plt.close(fig)
-    return path
+    return _save(fig, path, 100)
 
 
 def conicity_figure(c, path: str | Path) -> Path:
@@ -401,8 +389,4 @@ def conicity_figure(c, path: str | Path) -> Path:
     ax.legend(fontsize=8)
     ax.set_title(f"{c.wheel_left} / {c.wheel_right} on {c.rail}, inclination "
                  f"{c.rail_inclination:g}", fontsize=10)
-    fig.tight_layout()
-    path = Path(path)
-    fig.savefig(path, dpi=100)
-    plt.close(fig)
-    return path
+    return _save(fig, path, 100)

@@ -372,13 +372,19 @@ def _array(values) -> np.ndarray:
 
 
 @dataclass(frozen=True)
-class ContactGeometry(Record):
-    """The contact-geometry table of a wheelset on its track (``hunting contact``)."""
+class ProfilePair(Record):
+    """The profiles a wheel/rail result is of."""
 
     wheel_left: str = key("wheel_profile_left")
     wheel_right: str = key("wheel_profile_right")
     rail: str = key("rail_profile")
     rail_inclination: float = key("rail_inclination")
+
+
+@dataclass(frozen=True)
+class ContactGeometry(ProfilePair):
+    """The contact-geometry table of a wheelset on its track (``hunting contact``)."""
+
     track_gauge: float = key("track_gauge_m")
     flange_back_spacing: float = key("flange_back_spacing_m")
     radius_left: float = key("wheel_radius_left_m")
@@ -412,13 +418,9 @@ class ContactGeometry(Record):
 
 
 @dataclass(frozen=True)
-class ConicityCurve(Record):
+class ConicityCurve(ProfilePair):
     """Equivalent conicity against amplitude (``hunting conicity``, EN 15302)."""
 
-    wheel_left: str = key("wheel_profile_left")
-    wheel_right: str = key("wheel_profile_right")
-    rail: str = key("rail_profile")
-    rail_inclination: float = key("rail_inclination")
     amplitude: np.ndarray = key("amplitude_m", decode=_array)
     klingel: np.ndarray = key("tan_gamma_e_annex_b", decode=_array)
     regression: np.ndarray = key("tan_gamma_e_annex_c", decode=_array)
