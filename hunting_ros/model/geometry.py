@@ -30,6 +30,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+from numba import njit
 from scipy.interpolate import CubicSpline
 from scipy.optimize import brentq, minimize_scalar
 
@@ -42,6 +43,35 @@ JUMP_TOL = 1e-8  # [m] a jump of the contact point located to this shift
 JUMP_SIZE = 1e-3  # [m] a contact point moving more than this between shifts is a jump
 TWO_POINT_GAP = 1e-5  # [m] a second local minimum this close to contact: two-point contact
 ROLL_BRACKET = 0.05  # [rad] the roll angle is searched in +- this
+
+
+@njit(cache=True)
+def sampled_gaps(hat_y, hat_z, sign, shift, roll, start, step, heights, slopes, lo, hi, out):
+    """The vertical gap at every wheel sample (``out``, inf off the rail), compiled: the
+    wheel points rolled and shifted, the rail by cubic Hermite on its uniform grid.
+
+    :returns: (index of the smallest gap, its |Y|, its Z)
+    """
+    c, s = math.cos(roll), math.sin(roll)
+    best, best_y, best_z = -1, 0.0, 0.0
+    last = len(heights) - 2
+    for i in range(len(hat_y)):
+        y = sign * shift + hat_y[i] * c - sign * hat_z[i] * s
+        z = sign * hat_y[i] * s + hat_z[i] * c
+        if y < lo or y > hi:
+            out[i] = np.inf
+            continue
+        u = (y - start) / step
+        j = min(int(u), last)
+        t = u - j
+        t2 = t * t
+        t3 = t2 * t
+        rail = ((2 * t3 - 3 * t2 + 1) * heights[j] + (t3 - 2 * t2 + t) * step * slopes[j]
+                + (3 * t2 - 2 * t3) * heights[j + 1] + (t3 - t2) * step * slopes[j + 1])
+        out[i] = z - rail
+        if best < 0 or out[i] < out[best]:
+            best, best_y, best_z = i, y, z
+    return best, best_y, best_z
 
 
 @dataclass(frozen=True)
@@ -101,28 +131,21 @@ class Side:
         first, last = np.searchsorted(self.sample_hat_y, (self.rail_y[0] - reach,
                                                           self.rail_y[-1] + reach))
         yw = self.samples[first:last]
-        hat_y, hat_z = self.sample_hat_y[first:last], self.sample_hat_z[first:last]
-        c, s = math.cos(roll), math.sin(roll)
-        y = self.sign * shift + hat_y * c - self.sign * hat_z * s  # |Y| on the track
-        z = self.sign * hat_y * s + hat_z * c
         start, step, heights, slopes = self.rail_grid
-        inside = (y >= self.rail_y[0]) & (y <= self.rail_y[-1])
-        if not inside.any():
+        g = np.empty(len(yw))
+        k, y_k, z_k = sampled_gaps(self.sample_hat_y[first:last], self.sample_hat_z[first:last],
+                                   self.sign, shift, roll, start, step, heights, slopes,
+                                   self.rail_y[0], self.rail_y[-1], g)
+        if k < 0:
             raise ParameterError(f"the wheel {self.wheel.name} does not meet its rail "
                                  f"{self.rail.name} at a shift of {1000 * shift:.3f} mm")
-        g = np.full(len(yw), np.inf)
-        u = (y[inside] - start) / step
-        j = np.minimum(u.astype(np.int64), len(heights) - 2)
-        t = u - j
-        t2 = t * t
-        t3 = t2 * t
-        g[inside] = z[inside] - ((2 * t3 - 3 * t2 + 1) * heights[j]
-                                 + (t3 - 2 * t2 + t) * step * slopes[j]
-                                 + (3 * t2 - 2 * t3) * heights[j + 1]
-                                 + (t3 - t2) * step * slopes[j + 1])
-        k = int(np.argmin(g))
         if not exact:
-            return (*self._parabola(yw, g, k), math.inf)
+            gap, at = self._parabola(yw, g, k)
+            # d(gap)/d(roll) at the contact (the envelope's: the wheel point held): the
+            # wheel point rises by its lateral arm and moves across the sloping rail
+            arm = y_k - self.sign * shift
+            slope = self.rail_curve(y_k, 1)
+            return gap, at, float(self.sign * arm + slope * self.sign * z_k)
         # the exact minimum of every local minimum near contact (a second one within
         # 0.1 mm of it is a candidate for two-point contact)
         interior = ((g[1:-1] <= g[:-2]) & (g[1:-1] <= g[2:]) & (g[1:-1] < g[k] + 1e-4))
@@ -152,21 +175,27 @@ class Side:
 
     def _refine(self, yw: np.ndarray, k: int, roll: float, shift: float
                 ) -> tuple[float, float]:
-        """The exact local minimum near sample ``k``: parabolas through the exact gap at
-        ever closer points (spacing 1e-5, 1e-6, 1e-7 m), then a bounded search if one
-        fails (a kink of the profile there).
+        """The exact local minimum near sample ``k``: from the vertex of the coarse
+        samples' parabola, one parabola through the exact gap at +-1e-6 m (the coarse
+        vertex is already within about 1e-8 m of it); a bounded search where the exact gap
+        is not convex there (a kink of the profile).
         """
         lo, hi = yw[max(k - 1, 0)], yw[min(k + 1, len(yw) - 1)]
+        points = np.array([lo, yw[k], hi])
+        g = self.gap(points, roll, shift)
+        curve = g[0] - 2.0 * g[1] + g[2]
         at = float(yw[k])
-        for spacing in (1e-5, 1e-6, 1e-7):
-            points = np.clip(at + spacing * np.array([-1.0, 0.0, 1.0]), lo, hi)
-            g = self.gap(points, roll, shift)
-            curve = g[0] - 2.0 * g[1] + g[2]
-            if not (curve > 0.0 and points[2] - points[0] > 1.5 * spacing):
-                found = minimize_scalar(lambda v: self.gap(v, roll, shift), bounds=(lo, hi),
-                                        method="bounded", options={"xatol": 1e-13})
-                return float(found.fun), float(found.x)
-            at = float(np.clip(points[1] - 0.5 * spacing * (g[2] - g[0]) / curve, lo, hi))
+        if curve > 0.0 and hi - lo > 1.5 * WHEEL_STEP:
+            at = float(np.clip(yw[k] - 0.5 * WHEEL_STEP * (g[2] - g[0]) / curve, lo, hi))
+        spacing = 1e-5  # wide enough for the curvature of a conformal contact
+        points = np.clip(at + spacing * np.array([-1.0, 0.0, 1.0]), lo, hi)
+        g = self.gap(points, roll, shift)
+        curve = g[0] - 2.0 * g[1] + g[2]
+        if not (curve > 0.0 and points[2] - points[0] > 1.5 * spacing):
+            found = minimize_scalar(lambda v: self.gap(v, roll, shift), bounds=(lo, hi),
+                                    method="bounded", options={"xatol": 1e-13})
+            return float(found.fun), float(found.x)
+        at = float(np.clip(points[1] - 0.5 * spacing * (g[2] - g[0]) / curve, lo, hi))
         return float(self.gap(at, roll, shift)), at
 
 
@@ -289,7 +318,30 @@ def solve(inputs: GeometryInput, shift: float, sides: tuple[Side, Side] | None =
 
     def difference(roll: float) -> float:
         return left.contact(roll, shift, False)[0] - right.contact(roll, shift, False)[0]
-    roll = _secant(difference, guess) if guess is not None else None
+
+    def newton(roll: float) -> float | None:  # quadratic from a good guess: 2-3 steps
+        for _ in range(6):
+            try:
+                gl, _, dl = left.contact(roll, shift, False)
+                gr, _, dr = right.contact(roll, shift, False)
+            except ParameterError:  # a step off the rail: the bracketed search decides
+                return None
+            if not dl - dr:
+                return None
+            step = (gl - gr) / (dl - dr)
+            if abs(step) > 0.005:
+                return None
+            roll -= step
+            if abs(step) < 1e-11:
+                return roll
+        return None
+    roll = None
+    if guess is not None and left.rail_curve is not None:
+        roll = newton(guess)
+        if roll is not None and abs(roll - guess) > 0.01:
+            roll = None
+    if roll is None and guess is not None:
+        roll = _secant(difference, guess)
     if roll is None:
         lo, hi = -ROLL_BRACKET, ROLL_BRACKET
         if difference(lo) * difference(hi) > 0:
@@ -327,9 +379,9 @@ def _secant(f, guess: float, step: float = 1e-6) -> float | None:
             return None
         a, fa, b = b, fb, c
         fb = f(b)
-        if abs(b - a) < 1e-13:
+        if abs(b - a) < 1e-11 or abs(fb) < 1e-12:  # 1e-11 rad: 1e-11 m at the wheels
             return b
-    return b if abs(fb) < 1e-12 else None
+    return b if abs(fb) < 1e-11 else None
 
 
 @dataclass(frozen=True)
@@ -369,10 +421,16 @@ def table(inputs: GeometryInput, shift_max: float = 0.012, count: int = 481) -> 
     centre = int(np.argmin(np.abs(grid)))
     rows: list[ContactPoint | None] = [None] * count
     for order in (range(centre, count), range(centre - 1, -1, -1)):  # outwards from 0
-        guess = rows[centre].roll if rows[centre] is not None else None
+        previous: list[ContactPoint] = [rows[centre]] if rows[centre] is not None else []
         for k in order:
+            guess = None
+            if len(previous) >= 2:  # the roll extrapolated from the last two rows
+                a, b = previous[-2], previous[-1]
+                guess = b.roll + (b.roll - a.roll) * (grid[k] - b.shift) / (b.shift - a.shift)
+            elif previous:
+                guess = previous[-1].roll
             rows[k] = solve(inputs, float(grid[k]), sides, guess)
-            guess = rows[k].roll
+            previous.append(rows[k])
     jumps, extra = [], []
     for a, b in zip(rows, rows[1:]):
         moved = max(abs(a.wheel_y[k] - b.wheel_y[k]) for k in (0, 1))
