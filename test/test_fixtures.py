@@ -2,8 +2,10 @@
 on 2507d19): JSON and CSV equal to the last printed digit, text equal, exit statuses equal;
 and JSON written then loads with each result's ``from_json`` and writes back unchanged.
 
-The one intended difference: a sweep point's ``frequency_hz`` is now read on the analysed
-(settled) window only (issue 19), so it is left out of the comparison of sweep points.
+The intended differences: a sweep point's ``frequency_hz`` is now read on the analysed
+(settled) window only (issue 19), so it is left out of the comparison of sweep points; a
+map's resume key hashes the whole configuration, which gained the ``wheel_rail`` section
+(issue 20), so it is checked apart (old key = the key without that section).
 """
 
 import contextlib
@@ -14,17 +16,22 @@ from pathlib import Path
 
 import pytest
 
+from hunting_ros.analysis.maps import request_key
 from hunting_ros.analysis.results import (
+    Axis,
     CaseResult,
     ContinuationCase,
     CriticalSpeed,
     StabilityMap,
 )
 from hunting_ros.cli import main
+from hunting_ros.model import load_config
+from hunting_ros.model.params import SCHEMA, to_flat
 from hunting_ros.recording.results import RecordingInfo, Resimulation
 
 HERE = Path(__file__).resolve().parent / "fixtures"
 CHANGED = {"frequency_hz"}  # keys of sweep points the issue changes on purpose
+NEW_SECTIONS = ("wheel_rail",)  # schema sections added since the fixtures were made
 
 # case -> argv, as make_fixtures.py ran them (FILE.x: the case's output file, RUN: the run)
 sys.path.insert(0, str(HERE))
@@ -69,7 +76,7 @@ def test_cli_writes_what_main_wrote(case, tmp_path):
     want = HERE / case
     status, stdout = _run(case, tmp_path)
     assert status == int((want / "status.txt").read_text())
-    skip = CHANGED if case == "sweep" else set()
+    skip = CHANGED if case == "sweep" else {"request"} if case == "map" else set()
     old_out = (want / "stdout.txt").read_text()
     if "--json" in CASES[case] and "FILE.json" not in CASES[case]:  # JSON on stdout
         assert json.loads(stdout) == json.loads(old_out)
@@ -85,6 +92,25 @@ def test_cli_writes_what_main_wrote(case, tmp_path):
             assert _csv_without(new, "frequency_hz") == _csv_without(old, "frequency_hz")
         else:
             assert new == old
+
+
+def test_map_request_key_changed_by_the_new_sections_only(tmp_path):
+    """The map's resume key hashes the whole configuration, which gained the sections of
+    NEW_SECTIONS: the fixture's key is this run's key of the configuration without them,
+    and the key written now is that of the whole configuration.
+    """
+    status, _ = _run("map", tmp_path)
+    assert status == 0
+    new = json.loads((tmp_path / "out.json").read_text())
+    old = json.loads((HERE / "map" / "out.json").read_text())
+    flat = to_flat(load_config())
+    added = {s.name for s in SCHEMA if s.section in NEW_SECTIONS}
+    assert added, "no parameters in NEW_SECTIONS: the test checks nothing"
+    args = (old["model"], old["contact"], [Axis.from_json(a) for a in old["axes"]],
+            old["nonlinear_method"], old["speed_min_mps"], old["speed_max_mps"])
+    assert request_key({k: v for k, v in flat.items() if k not in added}, *args) == \
+        old["request"]
+    assert request_key(flat, *args) == new["request"] != old["request"]
 
 
 @pytest.mark.parametrize("case", list(CASES))
