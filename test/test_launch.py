@@ -4,6 +4,7 @@ The launch and launch_ros packages are not on PyPI: the launch file runs here ag
 small stand-ins that record what it asks for, which is what the real ones would execute.
 """
 
+import ast
 import importlib.util
 import json
 import sys
@@ -66,7 +67,11 @@ def test_launch_file_starts_sim_node_with_the_shipped_params(launch_module):
     assert declared["params_file"] == "/opt/share/hunting_ros/config/wheelset.yaml"
     assert set(declared) - {"params_file"} <= set(BY_NAME)  # every override a parameter
     setup = (ROOT / "setup.py").read_text()
-    assert '"sim_node = hunting_ros.ros.entry:sim_node"' in setup
+    (executables,) = [ast.literal_eval(node.value) for node in ast.parse(setup).body
+                      if isinstance(node, ast.Assign)
+                      and getattr(node.targets[0], "id", "") == "EXECUTABLES"]
+    assert executables["sim_node"] == "hunting_ros.ros.entry:sim_node"
+    assert "f\"{name} = {target}\"" in setup  # the console scripts are made from them
     assert 'glob("config/*.yaml")' in setup and 'glob("launch/*.launch.py")' in setup
     context = dict(declared, speed="55", record="true")
     (node,) = opaque.kwargs["function"](context)
