@@ -99,3 +99,6 @@
     record_path: ""                      # bag folder; empty = runs/sim_<UTC time>_<pid> in the working directory
     record_split_size: 0.0               # start a new .mcap file of the bag after this much; 0 = never [MB]
     record_split_duration: 0.0           # start a new .mcap file after this much sim time; 0 = never [s]
+    foxglove_port: 0                     # Foxglove WebSocket server on this TCP port (8765 is Foxglove's); 0 = off [-]
+    foxglove_host: 127.0.0.1             # address the Foxglove server binds to (0.0.0.0: every interface)
+    executor: single_threaded            # rclpy executor of `ros2 run`: SingleThreadedExecutor, or the experimental EventsExecutor (less CPU per tick)

@@ -5,7 +5,8 @@ and JSON written then loads with each result's ``from_json`` and writes back unc
 The intended differences: a sweep point's ``frequency_hz`` is now read on the analysed
 (settled) window only (issue 19), so it is left out of the comparison of sweep points; a
 map's resume key hashes the whole configuration, which gained the ``wheel_rail`` section
-(issue 20), so it is checked apart (old key = the key without that section).
+(issue 20) and the node's Foxglove and executor settings (issue 22), so it is checked apart
+(old key = the key without them).
 """
 
 import contextlib
@@ -32,6 +33,7 @@ from hunting_ros.recording.results import RecordingInfo, Resimulation
 HERE = Path(__file__).resolve().parent / "fixtures"
 CHANGED = {"frequency_hz"}  # keys of sweep points the issue changes on purpose
 NEW_SECTIONS = ("wheel_rail",)  # schema sections added since the fixtures were made
+NEW_PARAMETERS = ("foxglove_port", "foxglove_host", "executor")  # and parameters (issue 22)
 
 # case -> argv, as make_fixtures.py ran them (FILE.x: the case's output file, RUN: the run)
 sys.path.insert(0, str(HERE))
@@ -96,15 +98,16 @@ def test_cli_writes_what_main_wrote(case, tmp_path):
 
 def test_map_request_key_changed_by_the_new_sections_only(tmp_path):
     """The map's resume key hashes the whole configuration, which gained the sections of
-    NEW_SECTIONS: the fixture's key is this run's key of the configuration without them,
-    and the key written now is that of the whole configuration.
+    NEW_SECTIONS and NEW_PARAMETERS: the fixture's key is this run's key of the
+    configuration without them, and the key written now is that of the whole configuration.
     """
     status, _ = _run("map", tmp_path)
     assert status == 0
     new = json.loads((tmp_path / "out.json").read_text())
     old = json.loads((HERE / "map" / "out.json").read_text())
     flat = to_flat(load_config())
-    added = {s.name for s in SCHEMA if s.section in NEW_SECTIONS}
+    added = {s.name for s in SCHEMA if s.section in NEW_SECTIONS} | set(NEW_PARAMETERS)
+    assert set(NEW_PARAMETERS) <= {s.name for s in SCHEMA}
     assert added, "no parameters in NEW_SECTIONS: the test checks nothing"
     args = (old["model"], old["contact"], [Axis.from_json(a) for a in old["axes"]],
             old["nonlinear_method"], old["speed_min_mps"], old["speed_max_mps"])

@@ -371,6 +371,14 @@ SCHEMA: tuple[Spec, ...] = (
        "start a new .mcap file of the bag after this much; 0 = never", 0.0, 1e6),
     _f("record_split_duration", "node", 0.0, "s",
        "start a new .mcap file after this much sim time; 0 = never", 0.0, 1e7),
+    Spec("foxglove_port", "node", "int", 0, "-",
+         "Foxglove WebSocket server on this TCP port (8765 is Foxglove's); 0 = off",
+         0, 65535),
+    Spec("foxglove_host", "node", "str", "127.0.0.1", "",
+         "address the Foxglove server binds to (0.0.0.0: every interface)"),
+    _c("executor", "node", "single_threaded", ("single_threaded", "events"),
+       "rclpy executor of `ros2 run`: SingleThreadedExecutor, or the experimental "
+       "EventsExecutor (less CPU per tick)"),
 )
 
 BY_NAME: dict[str, Spec] = {spec.name: spec for spec in SCHEMA}

@@ -12,6 +12,7 @@ contact points; a wheel in flange contact turns red.
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 from builtin_interfaces.msg import Duration, Time
 from geometry_msgs.msg import Point, Pose, Quaternion, Vector3
@@ -34,23 +35,66 @@ ORANGE = ColorRGBA(r=1.0, g=0.55, b=0.0, a=1.0)
 WHITE = ColorRGBA(r=1.0, g=1.0, b=1.0, a=1.0)
 
 
-def _quaternion(yaw: float, roll: float, axle: bool) -> Quaternion:
-    """Rotation Rz(yaw) Rx(roll) [Rx(-90 deg) for a cylinder whose axis is the axle]."""
+def turn_quaternion(yaw: float, roll: float, axle: bool) -> tuple[float, float, float, float]:
+    """(x, y, z, w) of Rz(yaw) Rx(roll) [Rx(-90 deg) for a cylinder whose axis is the
+    axle].
+    """
     cy, sy = math.cos(yaw / 2), math.sin(yaw / 2)
     cr, sr = math.cos(roll / 2), math.sin(roll / 2)
     w, x, y, z = cy * cr, cy * sr, sy * sr, sy * cr  # Rz(yaw) * Rx(roll)
-    if axle:  # * Rx(-90 deg): a marker cylinder's z axis onto the axle's y axis
+    if axle:  # * Rx(-90 deg): a cylinder's z axis onto the axle's y axis
         c, s = math.cos(-math.pi / 4), math.sin(-math.pi / 4)
         w, x, y, z = w * c - x * s, x * c + w * s, y * c + z * s, z * c - y * s
-    return Quaternion(x=x, y=y, z=z, w=w)
+    return x, y, z, w
 
 
-def _rotate(yaw: float, roll: float, v: tuple[float, float, float]
+def rotate(yaw: float, roll: float, v: tuple[float, float, float]
             ) -> tuple[float, float, float]:
     """Rz(yaw) Rx(roll) v."""
     x, y, z = v
     y, z = y * math.cos(roll) - z * math.sin(roll), y * math.sin(roll) + z * math.cos(roll)
     return x * math.cos(yaw) - y * math.sin(yaw), x * math.sin(yaw) + y * math.cos(yaw), z
+
+
+@dataclass(frozen=True)
+class DrawnWheelset:
+    """The wheelset as drawn (lateral motion exaggerated), in the frame ``track``."""
+
+    centre: tuple[float, float, float]  # axle centre
+    yaw: float  # [rad], exaggerated
+    roll: float
+    wheels: tuple[tuple[float, float, float], ...]  # wheel centres, left then right
+    contacts: tuple[tuple[float, float, float], ...]  # contact points
+    creep: tuple[tuple[float, float], ...]  # creep force (x, y) in the track frame [N]
+    loads: tuple[float, float]  # normal loads [N]
+    flange_side: str  # left | right | none
+
+
+def drawn(snap: Snapshot, a: float, r0: float, exaggeration: float) -> DrawnWheelset:
+    """Where ``wheelset_markers`` and the Foxglove scene draw the parts of ``snap``."""
+    pos = dict(zip(JOINT_NAMES, snap.position))
+    k = exaggeration
+    y, z, yaw, roll = k * pos["y"], k * pos["z"], k * pos["yaw"], k * pos["roll"]
+    cx, cy, cz = 0.0, y, r0 + z
+    wheels, contacts, creep = [], [], []
+    for side, contact in ((1.0, snap.left), (-1.0, snap.right)):
+        wx, wy, wz = rotate(yaw, roll, (0.0, side * a, 0.0))
+        wheels.append((cx + wx, cy + wy, cz + wz))
+        px, py, pz = rotate(yaw, roll, (0.0, side * a, -r0))
+        contacts.append((cx + px, cy + py, cz + pz))
+        fx, fy, _ = rotate(yaw, 0.0, (contact.longitudinal_force, contact.lateral_force, 0.0))
+        creep.append((fx, fy))
+    return DrawnWheelset((cx, cy, cz), yaw, roll, tuple(wheels), tuple(contacts),
+                         tuple(creep), (snap.left.normal_load, snap.right.normal_load),
+                         snap.health.flange_side)
+
+
+def label(snap: Snapshot, exaggeration: float) -> str:
+    """The text over the drawn wheelset."""
+    pos = dict(zip(JOINT_NAMES, snap.position))
+    return (f"V {snap.speed:.1f} m/s  W {snap.axle_load / 1000:.0f} kN  "
+            f"y {pos['y'] * 1000:+.2f} mm  yaw {pos['yaw'] * 1000:+.2f} mrad  "
+            f"(lateral motion x{exaggeration:g})")
 
 
 class WheelsetMarkers:
@@ -101,42 +145,32 @@ class WheelsetMarkers:
     def build(self, stamp: Time, snap: Snapshot, distance: float, exaggeration: float
               ) -> MarkerArray:
         """The markers for ``snap`` after ``distance`` [m] travelled."""
-        pos = dict(zip(JOINT_NAMES, snap.position))
-        k = exaggeration
-        y, z, yaw, roll = k * pos["y"], k * pos["z"], k * pos["yaw"], k * pos["roll"]
-        a, r0 = self.a, self.r0
-        cx, cy, cz = 0.0, y, r0 + z
+        d = drawn(snap, self.a, self.r0, exaggeration)
         for m in self.array.markers:
             m.header.stamp = stamp
         offset = -(distance % SLEEPER_SPACING)
         n = len(self.sleepers.points) // 2
         for j, point in enumerate(self.sleepers.points):
             point.x = offset + (j - n) * SLEEPER_SPACING
-        turn = _quaternion(yaw, roll, axle=True)
-        self.axle.pose.position.y, self.axle.pose.position.z = cy, cz
+        qx, qy, qz, qw = turn_quaternion(d.yaw, d.roll, axle=True)
+        turn = Quaternion(x=qx, y=qy, z=qz, w=qw)
+        self.axle.pose.position.y, self.axle.pose.position.z = d.centre[1], d.centre[2]
         self.axle.pose.orientation = turn
-        flange = snap.health.flange_side
-        for i, (side, name, contact) in enumerate(((1.0, "left", snap.left),
-                                                   (-1.0, "right", snap.right))):
-            wx, wy, wz = _rotate(yaw, roll, (0.0, side * a, 0.0))
+        for i, name in enumerate(("left", "right")):
             wheel = self.wheels[i]
-            wheel.pose.position.x, wheel.pose.position.y = cx + wx, cy + wy
-            wheel.pose.position.z = cz + wz
+            p = wheel.pose.position
+            p.x, p.y, p.z = d.wheels[i]
             wheel.pose.orientation = turn
-            wheel.color = RED if flange == name else STEEL
-            px, py, pz = _rotate(yaw, roll, (0.0, side * a, -r0))
+            wheel.color = RED if d.flange_side == name else STEEL
             point = self.contacts[i].pose.position
-            point.x, point.y, point.z = cx + px, cy + py, cz + pz
-            fx, fy, _ = _rotate(yaw, 0.0, (contact.longitudinal_force, contact.lateral_force,
-                                           0.0))
+            point.x, point.y, point.z = d.contacts[i]
+            fx, fy = d.creep[i]
             start, end = self.creep[i].points
             start.x, start.y, start.z = point.x, point.y, point.z
             end.x, end.y, end.z = (point.x + self.force_scale * fx,
                                    point.y + self.force_scale * fy, point.z)
             top, tip = self.loads[i].points
-            top.x, top.y, top.z = point.x, point.y, point.z + LOAD_SCALE * contact.normal_load
+            top.x, top.y, top.z = point.x, point.y, point.z + LOAD_SCALE * d.loads[i]
             tip.x, tip.y, tip.z = point.x, point.y, point.z
-        self.label.text = (f"V {snap.speed:.1f} m/s  W {snap.axle_load / 1000:.0f} kN  "
-                           f"y {pos['y'] * 1000:+.2f} mm  yaw {pos['yaw'] * 1000:+.2f} mrad  "
-                           f"(lateral motion x{exaggeration:g})")
+        self.label.text = label(snap, exaggeration)
         return self.array

@@ -13,6 +13,7 @@ from rclpy.signals import SignalHandlerOptions
 
 from ..model.params import ParameterError
 from ..recording import RecordingError
+from .live_view import LiveViewError
 from .signals import catch_stop_signals
 
 
@@ -25,11 +26,23 @@ def spin_until_signal(node: Node, until: threading.Event | None = None,
     signal only sets a flag and the loop ends between callbacks, so shutdown is orderly.
     """
     stop = stop or catch_stop_signals()
-    executor = SingleThreadedExecutor(context=node.context)
+    executor = make_executor(node)
     executor.add_node(node)
     while not stop.is_set() and node.context.ok() and not (until and until.is_set()):
         executor.spin_once(timeout_sec=0.05)
     executor.remove_node(node)
+
+
+def make_executor(node: Node):
+    """The executor the node asks for (its ``executor_kind``: the ``executor``
+    parameter): rclpy's SingleThreadedExecutor, or the experimental EventsExecutor of
+    Jazzy (less CPU per timer tick, measured in bench/bench_node.py).
+    """
+    if getattr(node, "executor_kind", "single_threaded") == "events":
+        from rclpy.experimental import EventsExecutor
+
+        return EventsExecutor(context=node.context)
+    return SingleThreadedExecutor(context=node.context)
 
 
 def run_node(make_node: Callable[[], Node], name: str, args=None,
@@ -39,8 +52,8 @@ def run_node(make_node: Callable[[], Node], name: str, args=None,
 
     The stop signals are caught before the node is built: a signal during start-up lets
     the start finish and then closes the node in order, so a recording is complete or was
-    never begun. A bad parameter or an unusable recording at start: one error line,
-    status 2.
+    never begun. A bad parameter, an unusable recording or a live view that cannot start
+    (its port taken): one error line, status 2.
     """
     stop = stop or catch_stop_signals()
     rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
@@ -53,7 +66,7 @@ def run_node(make_node: Callable[[], Node], name: str, args=None,
         spin_until_signal(node, until=getattr(node, "finished", None), stop=stop)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
-    except (ParameterError, RecordingError) as exc:
+    except (ParameterError, RecordingError, LiveViewError) as exc:
         print(f"{name}: error: {exc}", file=sys.stderr)
         status = 2
     finally:

@@ -28,6 +28,7 @@ import time
 
 from rcl_interfaces.msg import SetParametersResult
 from rclpy.clock import Clock, ClockType
+from rclpy.exceptions import ParameterNotDeclaredException
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.parameter import Parameter
@@ -45,6 +46,7 @@ from ..recording.runs import end_metadata, start_metadata
 from ..recording.topics import COMMANDS, OUTPUTS, topic_of
 from ..recording.writer import BagWriter
 from . import diagnostics, messages
+from .live_view import LiveView
 from .markers import WheelsetMarkers
 from .parameters import coerced, descriptor, refusal, start_values
 from .qos import message_class, profile
@@ -66,6 +68,7 @@ class SimNode(Node):
             self.declare_parameter(entry.name, values[entry.name], descriptor(entry),
                                    ignore_override=True)
         self.settings = self.config.node
+        self.executor_kind = self.settings.executor  # read by runner.make_executor
         self.dt = self.config.operating.time_step
         self._dt_ns = int(round(self.dt * 1e9))
         rate = self.settings.publish_rate
@@ -104,9 +107,15 @@ class SimNode(Node):
         # publishers and the parameter services exist before the kernels are loaded (on a
         # first start: compiled, tens of seconds), and /diagnostics says what is going on
         self._make_publishers()
+        self._live = self._start_live_view()
         self._build_model()
         self._snapshot: Snapshot = self.stepper.snapshot()
         self._markers = WheelsetMarkers(self.config.wheelset.a, self.config.wheelset.r0,
+                                        self.settings.marker_force_scale)
+        self._scene = None
+        if self._live is not None:
+            from .scene import WheelsetScene  # the Foxglove SDK's types: only when on
+            self._scene = WheelsetScene(self.config.wheelset.a, self.config.wheelset.r0,
                                         self.settings.marker_force_scale)
         # time: stepping starts now; stamps and /clock are origin + sim time + the wall
         # time the run did not step (dropped backlog, holds), log times origin + sim time
@@ -168,6 +177,8 @@ class SimNode(Node):
         try:
             while not done.is_set() and self.context.ok():
                 executor.spin_once(timeout_sec=0.05)
+                if self._live is not None:
+                    self._live.drain()  # answered at once: "starting"
         finally:
             self.destroy_timer(beat)
             executor.remove_node(self)
@@ -234,8 +245,54 @@ class SimNode(Node):
             elif prm.name == "marker_exaggeration":
                 self._exaggeration = prm.value
 
-    def _command(self, name: str, value: float) -> None:
-        self.set_parameters([Parameter(name, value=value)])
+    def _command(self, name: str, value: float) -> str:
+        """Set ``speed`` or ``axle_load`` as a command; the refusal's reason, or ""."""
+        result = self.set_parameters([Parameter(name, value=value)])[0]
+        return "" if result.successful else result.reason
+
+    # ----- the live view (Foxglove) -----
+    def _start_live_view(self) -> LiveView | None:
+        """The Foxglove server of ``foxglove_port`` (None when 0); started before the
+        kernels load, so that a client sees the node from its first second.
+        """
+        port = self.settings.foxglove_port
+        if port == 0:
+            return None
+        outputs = {pub.topic_name: topic_of(pub.topic_name).type
+                   for pub in self._recorded_publishers()}
+        commands = {self.resolve_topic_name(t.name): kind for kind, t in COMMANDS.items()}
+        latched = frozenset(name for name in outputs if topic_of(name).rate == "change")
+        live = LiveView(self.get_fully_qualified_name(), self.settings.foxglove_host, port,
+                        outputs, commands, self._parameter_values, self._live_request,
+                        latched)
+        self.get_logger().info(f"Foxglove live view: open {live.url} (Foxglove: Open "
+                               "connection, Foxglove WebSocket)")
+        return live
+
+    def _parameter_values(self) -> dict:
+        """Every declared parameter's value by name (the live view's Parameters panel)."""
+        return {name: prm.value for name, prm in list(self._parameters.items())}
+
+    def _live_request(self, kind: str, payload) -> list[tuple[str, object, str]]:
+        """A live-view request on the executor thread: (name, value, refusal or "")."""
+        if kind == "reset":
+            if not self._ready:
+                self._refuse("starting: the kernels are still loading")
+                return [("reset", None, "starting: the kernels are still loading")]
+            self.reset("Foxglove client")
+            return [("reset", None, "")]
+        if kind in ("speed", "axle_load"):
+            return [(kind, payload, self._command(kind, payload))]
+        out = []
+        for name, value in payload:  # "set": the Parameters panel
+            try:
+                result = self.set_parameters([Parameter(name, value=value)])[0]
+                reason = "" if result.successful else result.reason
+            except (ParameterNotDeclaredException, TypeError, ValueError) as exc:
+                self._refuse(f"`{name}`: {exc}")
+                reason = str(exc)
+            out.append((name, value, reason))
+        return out
 
     # ----- interfaces -----
     def _make_publishers(self) -> None:
@@ -306,13 +363,18 @@ class SimNode(Node):
                          serialize_message(messages.command(kind, value)), self.log_ns)
 
     def _emit(self, pub, msg) -> None:
-        """Publish ``msg`` and record the very same CDR bytes (no DDS hop in between)."""
-        if self._recorder is None:
+        """Publish ``msg``; record and send to the live view the very same CDR bytes,
+        serialised once (no DDS hop in between).
+        """
+        live = self._live is not None and self._live.wants(pub.topic_name)
+        if self._recorder is None and not live:
             pub.publish(msg)
             return
         data = serialize_message(msg)
         pub.publish(data)
         self._record(pub.topic_name, data, self.log_ns)
+        if live:
+            self._live.log(pub.topic_name, data, self.now_ns)
 
     def close_recorder(self) -> None:
         """Finish the bag (summary, metadata.yaml); safe to call twice."""
@@ -328,8 +390,11 @@ class SimNode(Node):
             self._recorder = None
 
     def destroy_node(self):
-        """Close the recording, then the node."""
+        """Close the recording and the live view, then the node."""
         self.close_recorder()
+        if self._live is not None:
+            self._live.close()
+            self._live = None
         return super().destroy_node()
 
     # ----- stepping -----
@@ -381,6 +446,8 @@ class SimNode(Node):
                 self._overruns += 1  # this tick's work outlasted its period
         else:
             self._advance(None, start + FAST_BUDGET)
+        if self._live is not None:
+            self._live.drain()
         if self._recorder is not None:
             try:
                 self._recorder.maybe_flush()  # bounds what a SIGKILL can lose
@@ -447,6 +514,12 @@ class SimNode(Node):
                 at, snap, snap.distance, self._exaggeration))
         if self.pub_clock is not None:
             self._emit(self.pub_clock, messages.clock(at))
+        if self._live is not None:
+            self._live.time(self.now_ns)
+            if (self._publishes_per_marker and publishes % self._publishes_per_marker == 0
+                    and self._live.wants_scene()):
+                self._live.log_scene(*self._scene.build(self.now_ns, snap, snap.distance,
+                                                        self._exaggeration), self.now_ns)
         # flange_contact: true from the first contact until none for flange_hold_time
         if snap.health.flange_contact:
             self._last_contact = self.sim_time
@@ -494,6 +567,8 @@ class SimNode(Node):
                                    opt.contact, self.config.track.track_irregularity,
                                    counters, self._snapshot, self._safety.limits,
                                    self._safety.frequency, self._sample)
+        if self._live is not None:
+            pairs.update(self._live.counters.pairs())
         self._emit(self.pubs["/diagnostics"], diagnostics.array(
             self.get_fully_qualified_name(), status, pairs, messages.stamp(self.now_ns)))
         if self._recorder is not None:

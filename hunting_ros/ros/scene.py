@@ -1,0 +1,130 @@
+"""
+The live view's 3D scene: the wheelset on its track as ``foxglove.SceneUpdate`` with its
+``foxglove.FrameTransforms`` (what ``tf2_msgs``, not on PyPI, would carry on a ROS install).
+
+Frames: ``track`` (fixed: REP 103, x along the track, y left, z up, the origin on the
+centre line at rail-top height, travelling with the wheelset) and ``wheelset`` (the axle
+centre, yawed and rolled), its transform from the snapshot, the lateral motion exaggerated
+as in ``wheelset_markers`` (``markers.drawn``: both draw the same parts in the same
+places). The rails and sleepers sit in ``track``; axle and wheels in ``wheelset``; the
+contact points, creep-force and normal-load arrows in ``track``. A pure builder: the
+Foxglove SDK's message types, no server.
+"""
+
+from __future__ import annotations
+
+import math
+
+from foxglove.schemas import (
+    ArrowPrimitive,
+    Color,
+    CubePrimitive,
+    CylinderPrimitive,
+    FrameTransform,
+    FrameTransforms,
+    Pose,
+    Quaternion,
+    SceneEntity,
+    SceneUpdate,
+    SpherePrimitive,
+    TextPrimitive,
+    Timestamp,
+    Vector3,
+)
+
+from ..model.outputs import Snapshot
+from .markers import LOAD_SCALE, RAIL_LENGTH, SLEEPER_SPACING, drawn, label, turn_quaternion
+
+TRACK, WHEELSET = "track", "wheelset"
+GREY = Color(r=0.6, g=0.6, b=0.65, a=1.0)
+BROWN = Color(r=0.45, g=0.3, b=0.2, a=1.0)
+STEEL = Color(r=0.3, g=0.35, b=0.4, a=1.0)
+RED = Color(r=0.9, g=0.1, b=0.1, a=1.0)
+ORANGE = Color(r=1.0, g=0.55, b=0.0, a=1.0)
+GREEN = Color(r=0.1, g=0.7, b=0.2, a=1.0)
+WHITE = Color(r=1.0, g=1.0, b=1.0, a=1.0)
+IDENTITY = Quaternion(x=0.0, y=0.0, z=0.0, w=1.0)
+# Rx(-90 deg): a cylinder's axis (z) onto the axle's (y); Ry(+90 deg): an arrow's (x) down
+AXLE_TURN = Quaternion(x=-math.sin(math.pi / 4), y=0.0, z=0.0, w=math.cos(math.pi / 4))
+DOWN = Quaternion(x=0.0, y=math.sin(math.pi / 4), z=0.0, w=math.cos(math.pi / 4))
+
+
+def timestamp(ns: int) -> Timestamp:
+    """A Foxglove timestamp of nanoseconds."""
+    return Timestamp(sec=ns // 1_000_000_000, nsec=ns % 1_000_000_000)
+
+
+def _pose(x: float, y: float, z: float, q: Quaternion = IDENTITY) -> Pose:
+    return Pose(position=Vector3(x=x, y=y, z=z), orientation=q)
+
+
+def _arrow(start: tuple[float, float, float], q: Quaternion, length: float,
+           color: Color) -> ArrowPrimitive:
+    head = min(0.08, 0.4 * length)
+    return ArrowPrimitive(pose=_pose(*start, q), shaft_length=max(length - head, 0.0),
+                          shaft_diameter=0.03, head_length=head, head_diameter=0.06,
+                          color=color)
+
+
+class WheelsetScene:
+    """Builds the scene and transforms of an instant.
+
+    :param a: half gauge (contact-point spacing / 2) [m]
+    :param r0: rolling radius [m]
+    :param force_scale: creep-force arrow length per newton [m/N]
+    """
+
+    def __init__(self, a: float, r0: float, force_scale: float) -> None:
+        self.a, self.r0, self.force_scale = a, r0, force_scale
+
+    def build(self, time_ns: int, snap: Snapshot, distance: float, exaggeration: float
+              ) -> tuple[SceneUpdate, FrameTransforms]:
+        """The scene update and frame transforms for ``snap`` after ``distance`` [m]."""
+        a, r0 = self.a, self.r0
+        d = drawn(snap, a, r0, exaggeration)
+        at = timestamp(time_ns)
+        qx, qy, qz, qw = turn_quaternion(d.yaw, d.roll, axle=False)
+        transforms = FrameTransforms(transforms=[FrameTransform(
+            timestamp=at, parent_frame_id=TRACK, child_frame_id=WHEELSET,
+            translation=Vector3(x=d.centre[0], y=d.centre[1], z=d.centre[2]),
+            rotation=Quaternion(x=qx, y=qy, z=qz, w=qw))])
+        offset = -(distance % SLEEPER_SPACING)
+        n = int(RAIL_LENGTH / SLEEPER_SPACING / 2)
+        track = SceneEntity(
+            timestamp=at, frame_id=TRACK, id="track",
+            cubes=[CubePrimitive(pose=_pose(0.0, side * a, -0.04),
+                                 size=Vector3(x=RAIL_LENGTH, y=0.07, z=0.08), color=GREY)
+                   for side in (1.0, -1.0)]
+            + [CubePrimitive(pose=_pose(offset + j * SLEEPER_SPACING, 0.0, -0.13),
+                             size=Vector3(x=0.25, y=2.6, z=0.1), color=BROWN)
+               for j in range(-n, n + 1)])
+        wheelset = SceneEntity(
+            timestamp=at, frame_id=WHEELSET, id="wheelset",
+            cylinders=[CylinderPrimitive(pose=_pose(0.0, 0.0, 0.0, AXLE_TURN),
+                                         size=Vector3(x=0.16, y=0.16, z=2 * a + 0.3),
+                                         bottom_scale=1.0, top_scale=1.0, color=STEEL)]
+            + [CylinderPrimitive(pose=_pose(0.0, side * a, 0.0, AXLE_TURN),
+                                 size=Vector3(x=2 * r0, y=2 * r0, z=0.14), bottom_scale=1.0,
+                                 top_scale=1.0, color=RED if d.flange_side == name else STEEL)
+               for side, name in ((1.0, "left"), (-1.0, "right"))])
+        arrows = []
+        for (px, py, pz), (fx, fy), load in zip(d.contacts, d.creep, d.loads):
+            length = self.force_scale * math.hypot(fx, fy)
+            if length > 1e-4:
+                half = 0.5 * math.atan2(fy, fx)
+                arrows.append(_arrow((px, py, pz), Quaternion(x=0.0, y=0.0, z=math.sin(half),
+                                                              w=math.cos(half)),
+                                     length, ORANGE))
+            if load > 0.0:
+                arrows.append(_arrow((px, py, pz + LOAD_SCALE * load), DOWN,
+                                     LOAD_SCALE * load, GREEN))
+        contacts = SceneEntity(
+            timestamp=at, frame_id=TRACK, id="contacts",
+            spheres=[SpherePrimitive(pose=_pose(*p), size=Vector3(x=0.06, y=0.06, z=0.06),
+                                     color=ORANGE) for p in d.contacts],
+            arrows=arrows,
+            texts=[TextPrimitive(
+                pose=_pose(0.0, 0.0, 2 * r0 + 0.5), billboard=True, font_size=14.0,
+                scale_invariant=True, color=WHITE,
+                text=label(snap, exaggeration))])
+        return SceneUpdate(entities=[track, wheelset, contacts]), transforms

@@ -1,0 +1,330 @@
+"""The live view (issue 22): sim_node's Foxglove WebSocket server, seen by Foxglove's own
+client (npm @foxglove/ws-protocol 0.8 FoxgloveClient with @foxglove/rosmsg2-serialization,
+test/foxglove/live.mjs) and by hostile raw clients, beside a ROS subscriber.
+
+The node runs as a separate process from the installed copy (.ci/setup keeps it equal to
+the tree and its kernels compiled).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import shutil
+import signal
+import socket
+import subprocess
+import sys
+import threading
+import time
+from pathlib import Path
+
+import pytest
+from rclpy.parameter_client import AsyncParameterClient
+
+from hunting_ros.recording import msgdefs
+from hunting_ros.recording.topics import OUTPUTS
+from hunting_ros.ros.qos import subscriber_view
+
+from rosutil import Probe, make_executor, ros_context, wait_for
+
+ROOT = Path(__file__).resolve().parents[1]
+JS = ROOT / "test" / "foxglove"
+NODE_JS = shutil.which("node")
+pytestmark = pytest.mark.skipif(
+    NODE_JS is None or not (JS / "node_modules" / "@foxglove" / "ws-protocol").is_dir(),
+    reason="Node.js and test/foxglove/node_modules (npm ci --prefix test/foxglove) needed")
+PUBLISH_RATE = 50.0
+
+
+def _free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+class Client:
+    """test/foxglove/live.mjs in a child process: commands in, events collected."""
+
+    def __init__(self, url: str) -> None:
+        self.proc = subprocess.Popen([NODE_JS, str(JS / "live.mjs"), url], cwd=JS,
+                                     stdin=subprocess.PIPE, stdout=subprocess.PIPE,
+                                     stderr=subprocess.PIPE, text=True, bufsize=1)
+        self.events: list[dict] = []
+        self._lock = threading.Lock()
+        threading.Thread(target=self._read, daemon=True).start()
+
+    def _read(self) -> None:
+        for line in self.proc.stdout:
+            try:
+                event = json.loads(line)
+            except json.JSONDecodeError:
+                event = {"event": "unreadable", "line": line}
+            with self._lock:
+                self.events.append(event)
+
+    def send(self, op: str, **fields) -> None:
+        self.proc.stdin.write(json.dumps({"op": op, **fields}) + "\n")
+        self.proc.stdin.flush()
+
+    def find(self, event: str, **match) -> dict | None:
+        """The latest event of that kind whose fields equal ``match``."""
+        with self._lock:
+            for e in reversed(self.events):
+                if e.get("event") == event and all(e.get(k) == v for k, v in match.items()):
+                    return e
+        return None
+
+    def all(self, event: str) -> list[dict]:
+        with self._lock:
+            return [e for e in self.events if e.get("event") == event]
+
+    def close(self) -> None:
+        if self.proc.poll() is None:
+            try:
+                self.send("close")
+                self.proc.wait(timeout=5)
+            except (BrokenPipeError, subprocess.TimeoutExpired):
+                self.proc.kill()
+
+    def stderr(self) -> str:
+        return self.proc.stderr.read() if self.proc.poll() is not None else ""
+
+
+@pytest.fixture
+def live_node(tmp_path):
+    """sim_node with its live view on a free port; stopped by SIGINT, status 0."""
+    port = _free_port()
+    err = open(tmp_path / "stderr.txt", "w")
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "hunting_ros.ros.entry", "sim_node", "--ros-args",
+         "-p", f"foxglove_port:={port}", "-p", f"publish_rate:={PUBLISH_RATE}",
+         "-p", "marker_rate:=10.0", "-p", "speed:=20.0"],
+        stdout=err, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL, cwd=tmp_path,
+        env=dict(os.environ))
+    try:
+        yield f"ws://127.0.0.1:{port}", port, lambda: (tmp_path / "stderr.txt").read_text()
+    finally:
+        proc.send_signal(signal.SIGINT)
+        try:
+            status = proc.wait(timeout=30)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+            raise
+        log = (tmp_path / "stderr.txt").read_text()
+        assert status == 0, log
+        assert "Traceback" not in log, log
+
+
+def _plain(value):
+    """A ROS message (or field) as JSON-able values, as live.mjs writes decoded ones."""
+    if hasattr(value, "get_fields_and_field_types"):  # a scalar byte (octet) is a number
+        return {name: (getattr(value, name)[0] if kind == "octet" else
+                       _plain(getattr(value, name)))
+                for name, kind in value.get_fields_and_field_types().items()}
+    if isinstance(value, (bytes, bytearray)):
+        return list(value)
+    if isinstance(value, (list, tuple)) or hasattr(value, "tolist"):
+        return [_plain(v) for v in (value.tolist() if hasattr(value, "tolist") else value)]
+    return value
+
+
+def _canonical(value) -> str:
+    """One text for equal values: numbers as floats (JSON has 20 for 20.0), non-finite ones
+    as their names (live.mjs writes "NaN").
+    """
+    def norm(v):
+        if isinstance(v, bool) or v is None or isinstance(v, str):
+            return v if not (isinstance(v, str) and v in ("NaN", "Infinity", "-Infinity")) \
+                else float(v)
+        if isinstance(v, (int, float)):
+            return float(v)
+        if isinstance(v, dict):
+            return {k: norm(x) for k, x in v.items()}
+        return [norm(x) for x in v]
+
+    def text(v):
+        if isinstance(v, float) and not math.isfinite(v):
+            return repr(v)
+        if isinstance(v, dict):
+            return "{" + ",".join(f"{k}:{text(x)}" for k, x in sorted(v.items())) + "}"
+        if isinstance(v, list):
+            return "[" + ",".join(text(x) for x in v) + "]"
+        return json.dumps(v)
+
+    return text(norm(value))
+
+
+def _expected_channels() -> dict[str, str]:
+    """{resolved topic: type} of the node's outputs at the default settings."""
+    return {(t.name if t.name.startswith("/") else "/" + t.name): t.type for t in OUTPUTS
+            if not t.condition or t.condition == "publish_clock"}
+
+
+def test_foxglove_client_gets_every_topic_as_a_ros_subscriber_does(live_node):
+    """serverInfo, the channels with their ros2msg schemas, and every message of every
+    channel decoded by Foxglove's libraries equal to one the ROS subscriber received; the
+    late subscriber gets the latched topics; the server's time follows /clock.
+    """
+    url, _port, log = live_node
+    expected = _expected_channels()
+    with ros_context() as ctx:
+        probe = Probe(ctx, subscriber_view())
+        ex = make_executor(ctx, probe.node)
+        wait_for(ex, lambda: probe.count("lateral_displacement") >= 10,
+                 "the node's first messages", 120.0, detail=log)
+        client = Client(url)
+        try:
+            wait_for(ex, lambda: client.find("advertise") is not None,
+                     "serverInfo and the advertised channels", 30.0, detail=log)
+            info = client.find("serverInfo")
+            assert {"parameters", "clientPublish", "time"} <= set(info["capabilities"])
+            assert "cdr" in info["supportedEncodings"] and info["name"] == "/sim_node"
+            channels = {c["topic"]: c for e in client.all("advertise") for c in e["channels"]}
+            cdr = {t: c for t, c in channels.items() if c["encoding"] == "cdr"}
+            assert {t: c["schemaName"] for t, c in cdr.items()} == expected
+            for topic, channel in cdr.items():
+                assert channel["schemaEncoding"] == "ros2msg"
+                assert channel["schema"] == msgdefs.definition(expected[topic]), topic
+            assert channels["/foxglove/scene"]["schemaName"] == "foxglove.SceneUpdate"
+            assert channels["/foxglove/transforms"]["schemaName"] == "foxglove.FrameTransforms"
+            client.send("subscribe", topics="all")
+
+            def summary(what: str, ready=lambda s: True) -> dict:
+                """A fresh summary of the client satisfying ``ready``, asked for while the
+                probe spins (a probe that does not spin loses messages beyond its depth).
+                """
+                state = {}
+
+                def fresh():
+                    if "asked" in state and len(client.all("summary")) > state["asked"]:
+                        latest = client.find("summary")
+                        if ready(latest):
+                            state["got"] = latest
+                            return True
+                    if "asked" not in state or len(client.all("summary")) > state["asked"]:
+                        state["asked"] = len(client.all("summary"))
+                        client.send("summary")
+                    return False
+                wait_for(ex, fresh, what, 30.0, detail=lambda: json.dumps(
+                    {t: v["count"] for t, v in (client.find("summary") or {"topics": {}})
+                     ["topics"].items()}))
+                return state["got"]
+
+            summary("a message of every channel", lambda s: all(
+                s["topics"].get(t, {}).get("count", 0) >= 1 for t in expected))
+            final = summary("25 lateral_displacement messages at the client", lambda s:
+                            s["topics"]["/lateral_displacement"]["count"] >= 25)
+            n0 = probe.count("lateral_displacement")
+            wait_for(ex, lambda: probe.count("lateral_displacement") >= n0 + 20,
+                     "the ROS subscriber holding what the client got")
+        finally:
+            client.close()
+        for topic, entry in final["topics"].items():
+            assert entry["errors"] == 0, (topic, entry.get("error"))
+            name = topic.lstrip("/") if topic != "/clock" and topic != "/diagnostics" \
+                else topic
+            got = {_canonical(_plain(m)) for m, _ in probe.msgs[name]}
+            missing = [item["message"] for item in entry["last"]
+                       if _canonical(item["message"]) not in got]
+            assert not missing, (topic, len(missing), len(entry["last"]), missing[:3],
+                                 [_plain(m) for m, _ in probe.msgs[name][-3:]])
+        # the server's time is /clock's: the last one within a publishing period of it
+        clock = probe.last("/clock").clock
+        assert final["time"]["count"] > 20
+        last_clock = clock.sec * 10 ** 9 + clock.nanosec
+        assert abs(int(final["time"]["last"]) - last_clock) < 5e9
+
+
+def _ros_parameter(client, ex, name):
+    future = client.get_parameters([name])
+    wait_for(ex, future.done, f"the ROS answer for {name}")
+    value = future.result().values[0]
+    return value.double_value
+
+
+def test_parameters_and_client_publish_through_the_nodes_checks(live_node):
+    """A `speed` set from the Parameters capability changes the run (ROS sees it); an invalid
+    one is refused with the reason; client-published speed and load commands (CDR and
+    JSON) apply, a NaN one is refused; /diagnostics counts the refusals.
+    """
+    url, _port, log = live_node
+    with ros_context() as ctx:
+        from diagnostic_msgs.msg import DiagnosticArray
+
+        from hunting_ros.ros.qos import RELIABLE
+        probe = Probe(ctx, {"/diagnostics": (DiagnosticArray, RELIABLE)})
+        ex = make_executor(ctx, probe.node)
+        params = AsyncParameterClient(probe.node, "sim_node")
+        wait_for(ex, params.services_are_ready, "the node's parameter services", 120.0,
+                 detail=log)
+        wait_for(ex, lambda: probe.count("/diagnostics") > 0 and any(
+            v.key == "foxglove_sent" for s in probe.last("/diagnostics").status
+            for v in s.values), "the node running, its live view on /diagnostics", 120.0,
+            detail=log)
+        client = Client(url)
+        try:
+            wait_for(ex, lambda: client.find("advertise") is not None, "the channels")
+            client.send("getParameters", names=[], id="all")
+            wait_for(ex, lambda: client.find("parameterValues", id="all") is not None,
+                     "all parameters")
+            listed = {p["name"]: p for p in client.find("parameterValues", id="all")
+                      ["parameters"]}
+            assert listed["speed"]["value"] == 20.0 and listed["speed"]["type"] == "float64"
+            assert listed["model"]["value"] == "3dof" and "foxglove_port" in listed
+
+            client.send("setParameters", parameters=[{"name": "speed", "value": 30.5}],
+                        id="s1")
+            wait_for(ex, lambda: client.find("parameterValues", id="s1") is not None,
+                     "the answer to speed = 30.5")
+            assert client.find("parameterValues", id="s1")["parameters"] == [
+                {"name": "speed", "type": "float64", "value": 30.5}]
+            assert _ros_parameter(params, ex, "speed") == 30.5
+
+            client.send("setParameters", parameters=[{"name": "speed", "value": -3.0}],
+                        id="s2")
+            wait_for(ex, lambda: client.find("parameterValues", id="s2") is not None,
+                     "the answer to speed = -3")
+            assert client.find("parameterValues", id="s2")["parameters"][0]["value"] == 30.5
+            status = client.find("status")
+            # the reason `ros2 param set` gives (rclpy's check of the descriptor's range)
+            assert status is not None and "speed" in status["message"] \
+                and "out of range" in status["message"] and "-3" in status["message"], status
+            assert _ros_parameter(params, ex, "speed") == 30.5
+
+            client.send("setParameters", parameters=[{"name": "model", "value": "2dof"}],
+                        id="s3")
+            wait_for(ex, lambda: client.find("parameterValues", id="s3") is not None,
+                     "the answer to model = 2dof")
+            assert "read-only" in client.find("status")["message"]
+
+            client.send("advertise", topic="/cmd/speed", schemaName="std_msgs/msg/Float64",
+                        encoding="cdr")
+            client.send("advertise", topic="/cmd/axle_load",
+                        schemaName="std_msgs/msg/Float64", encoding="json")
+            wait_for(ex, lambda: client.find("advertised", topic="/cmd/axle_load")
+                     is not None, "the client channels")
+            time.sleep(0.5)  # the advertisement reaches the server before the data
+            client.send("publish", topic="/cmd/speed", data=33.0)
+            client.send("publish", topic="/cmd/axle_load", data=1000.0)
+            wait_for(ex, lambda: _ros_parameter(params, ex, "speed") == 33.0,
+                     "speed 33 from the client's command")
+            wait_for(ex, lambda: _ros_parameter(params, ex, "axle_load") == 1000.0,
+                     "axle_load 1000 from the client's JSON command")
+            client.send("publish", topic="/cmd/speed", data=None)  # CDR NaN
+            wait_for(ex, lambda: any("nan" in (e.get("message") or "").lower()
+                                     for e in client.all("status")),
+                     "the NaN command refused with its reason")
+            assert _ros_parameter(params, ex, "speed") == 33.0
+        finally:
+            client.close()
+
+        def pairs():
+            return {v.key: v.value for s in probe.last("/diagnostics").status
+                    for v in s.values}
+        wait_for(ex, lambda: int(pairs().get("foxglove_refused", 0)) >= 3,
+                 "the refusals on /diagnostics", 10.0, detail=lambda: str(pairs()))
+        p = pairs()
+        assert int(p["foxglove_parameter_sets"]) >= 3 and int(p["foxglove_commands"]) >= 3
+        assert int(p["rejected_commands"]) >= 3
