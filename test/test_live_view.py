@@ -14,6 +14,7 @@ import os
 import shutil
 import signal
 import socket
+import struct
 import subprocess
 import sys
 import threading
@@ -36,6 +37,7 @@ pytestmark = pytest.mark.skipif(
     NODE_JS is None or not (JS / "node_modules" / "@foxglove" / "ws-protocol").is_dir(),
     reason="Node.js and test/foxglove/node_modules (npm ci --prefix test/foxglove) needed")
 PUBLISH_RATE = 50.0
+COMMAND_FLOOD = 2000  # client-published commands sent at once
 
 
 def _free_port() -> int:
@@ -328,3 +330,128 @@ def test_parameters_and_client_publish_through_the_nodes_checks(live_node):
         p = pairs()
         assert int(p["foxglove_parameter_sets"]) >= 3 and int(p["foxglove_commands"]) >= 3
         assert int(p["rejected_commands"]) >= 3
+
+
+def _handshake(port: int) -> socket.socket:
+    """A raw TCP socket through the WebSocket upgrade (subprotocol foxglove.sdk.v1)."""
+    sock = socket.create_connection(("127.0.0.1", port), timeout=10)
+    sock.sendall((f"GET / HTTP/1.1\r\nHost: 127.0.0.1:{port}\r\nUpgrade: websocket\r\n"
+                  "Connection: Upgrade\r\nSec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==\r\n"
+                  "Sec-WebSocket-Version: 13\r\nSec-WebSocket-Protocol: foxglove.sdk.v1\r\n"
+                  "\r\n").encode())
+    answer = sock.recv(4096)
+    assert answer.startswith(b"HTTP/1.1 101"), answer[:200]
+    return sock
+
+
+def test_hostile_clients_never_stall_stepping(live_node):
+    """A client that never reads, one that sends garbage, an oversized frame, one that
+    disconnects mid-frame, and a flood of parameter sets: the node keeps stepping at real
+    time (the ROS subscriber's message rate and /diagnostics' achieved factor), counts what
+    it dropped or could not read, and a well-behaved client still gets its data.
+    """
+    from diagnostic_msgs.msg import DiagnosticArray
+    from std_msgs.msg import Float64
+    from websockets.exceptions import ConnectionClosed
+    from websockets.sync.client import connect
+
+    from hunting_ros.ros.qos import RELIABLE
+
+    url, port, log = live_node
+    with ros_context() as ctx:
+        probe = Probe(ctx, {"lateral_displacement": (Float64, RELIABLE),
+                            "/diagnostics": (DiagnosticArray, RELIABLE)})
+        ex = make_executor(ctx, probe.node)
+
+        def pairs():
+            last = probe.last("/diagnostics")
+            return {} if last is None else {v.key: v.value for s in last.status
+                                             for v in s.values}
+        wait_for(ex, lambda: "foxglove_sent" in pairs(), "the node running", 120.0,
+                 detail=log)
+        sockets = []
+        slow = connect(url, subprotocols=["foxglove.sdk.v1"], max_size=None)
+        advertised = []
+        while len(advertised) < 10:  # serverInfo, status, advertise: read the channels
+            message = json.loads(slow.recv(timeout=10))
+            advertised += message.get("channels", [])
+        slow.send(json.dumps({"op": "subscribe", "subscriptions": [
+            {"id": k, "channelId": c["id"]} for k, c in enumerate(advertised)]}))
+        sockets.append(slow)  # never read again: its backlog fills
+        rude = connect(url, subprotocols=["foxglove.sdk.v1"])
+        sockets.append(rude)
+        start_count, start = probe.count("lateral_displacement"), time.monotonic()
+        for frame in ("not json", json.dumps({"op": "noSuchOp"}), json.dumps([1, 2]),
+                      b"\x01\x07\x00\x00\x00garbage", b"\xff" * 64,
+                      json.dumps({"op": "setParameters", "parameters": "speed"})):
+            try:
+                rude.send(frame)
+            except (ConnectionClosed, OSError):
+                # the server may close a client that sends garbage: that is allowed
+                rude = connect(url, subprotocols=["foxglove.sdk.v1"])
+                sockets.append(rude)
+        flood = connect(url, subprotocols=["foxglove.sdk.v1"])
+        sockets.append(flood)
+        for k in range(300):
+            flood.send(json.dumps({"op": "setParameters", "id": f"f{k}", "parameters": [
+                {"name": "speed", "value": 20.0 + (k % 5)}]}))
+        # commands: 2000 at once (each applied or counted dropped), an oversized one and a
+        # short one (both counted malformed)
+        flood.send(json.dumps({"op": "advertise", "channels": [{
+            "id": 7, "topic": "/cmd/speed", "encoding": "cdr",
+            "schemaName": "std_msgs/msg/Float64"}]}))
+        time.sleep(0.3)  # the advertisement first
+        command = bytes([1]) + (7).to_bytes(4, "little") + b"\x00\x01\x00\x00"
+        for k in range(COMMAND_FLOOD):
+            flood.send(command + struct.pack("<d", 20.0 + (k % 3)))
+        flood.send(command + b"\0" * 4096)
+        flood.send(command + b"\0\0")
+        try:
+            big = connect(url, subprotocols=["foxglove.sdk.v1"])
+            sockets.append(big)
+            big.send("x" * (32 << 20))  # 32 MB text frame
+        except (ConnectionClosed, OSError):
+            pass  # the server may close the connection while it is being sent
+        torn = _handshake(port)  # a frame header for 1 MB, 100 bytes of it, then gone
+        torn.sendall(bytes([0x82, 0xFF]) + (1 << 20).to_bytes(8, "big") + b"\0" * 104)
+        torn.close()
+        wait_for(ex, lambda: time.monotonic() - start > 6.0, "6 s of hostile clients",
+                 10.0)
+        received = probe.count("lateral_displacement") - start_count
+        elapsed = time.monotonic() - start
+        for s in sockets:
+            try:
+                s.close()
+            except Exception:
+                pass
+        # real time: the messages of 6 s at the publishing rate (10 % slack for the probe)
+        assert received >= 0.9 * PUBLISH_RATE * elapsed, (received, elapsed)
+        wait_for(ex, lambda: float(pairs().get("real_time_factor_achieved", 0)) > 0.95,
+                 "an achieved real-time factor near 1 on /diagnostics", 10.0,
+                 detail=lambda: str(pairs()))
+        wait_for(ex, lambda: int(pairs().get("foxglove_parameter_sets", 0)) >= 300,
+                 "the flood of parameter sets worked through", 30.0,
+                 detail=lambda: str(pairs()))
+        wait_for(ex, lambda: int(pairs().get("foxglove_commands", 0)) + int(
+            pairs().get("foxglove_dropped", 0)) >= COMMAND_FLOOD, "the commands worked "
+            "through or counted dropped", 30.0, detail=lambda: str(pairs()))
+        p = pairs()
+        assert int(p["foxglove_commands"]) + int(p["foxglove_dropped"]) == COMMAND_FLOOD, p
+        assert int(p["foxglove_malformed"]) == 2, p  # the oversized and the short command
+        assert int(p["overruns"]) <= 0.01 * int(p["ticks"]), p
+        client = Client(url)  # and a well-behaved client still gets its data
+        try:
+            wait_for(ex, lambda: client.find("advertise") is not None, "the channels")
+            client.send("subscribe", topics=["/lateral_displacement"])
+            ok = {}
+
+            def got_some():
+                if len(client.all("summary")) > ok.get("n", -1):
+                    ok["n"] = len(client.all("summary"))
+                    client.send("summary")
+                s = client.find("summary")
+                return s is not None and s["topics"].get(
+                    "/lateral_displacement", {}).get("count", 0) >= 10
+            wait_for(ex, got_some, "data for a new client after the hostile ones", 20.0)
+        finally:
+            client.close()
