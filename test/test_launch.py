@@ -65,7 +65,8 @@ def test_launch_file_starts_sim_node_with_the_shipped_params(launch_module):
     *arguments, opaque = description.args[0]
     declared = {a.args[0]: a.kwargs["default_value"] for a in arguments}
     assert declared["params_file"] == "/opt/share/hunting_ros/config/wheelset.yaml"
-    assert set(declared) - {"params_file"} <= set(BY_NAME)  # every override a parameter
+    # every override a parameter; foxglove:=true is foxglove_port:=8765
+    assert set(declared) - {"params_file", "foxglove"} <= set(BY_NAME)
     setup = (ROOT / "setup.py").read_text()
     (executables,) = [ast.literal_eval(node.value) for node in ast.parse(setup).body
                       if isinstance(node, ast.Assign)
@@ -79,6 +80,10 @@ def test_launch_file_starts_sim_node_with_the_shipped_params(launch_module):
     params_file, overrides = node.kwargs["parameters"]
     assert params_file == declared["params_file"]
     assert overrides == {"speed": 55.0, "record": True}
+    (node,) = opaque.kwargs["function"](dict(declared, foxglove="true"))
+    assert node.kwargs["parameters"][1] == {"foxglove_port": 8765}
+    (node,) = opaque.kwargs["function"](dict(declared, foxglove="true", foxglove_port="9000"))
+    assert node.kwargs["parameters"][1] == {"foxglove_port": 9000}
 
 
 def _leaves(tree):
@@ -121,3 +126,16 @@ def test_foxglove_layout_plots_what_the_node_publishes():
     three_d = layout["configById"]["3D!wheelset"]
     assert three_d["followTf"] == "track" and "/wheelset_markers" in three_d["topics"]
     assert 'glob("foxglove/*.json")' in (ROOT / "setup.py").read_text()
+
+
+def test_live_layout_is_the_recording_layout_drawing_the_scene():
+    """foxglove/hunting_live_layout.json (the live view's) is hunting_layout.json with the
+    3D panel drawing the live view's /foxglove/scene (and its frame transforms) instead of
+    the markers: the two layouts cannot drift apart.
+    """
+    base = json.loads((ROOT / "foxglove" / "hunting_layout.json").read_text())
+    live = json.loads((ROOT / "foxglove" / "hunting_live_layout.json").read_text())
+    assert live["configById"]["3D!wheelset"]["topics"] == {
+        "/foxglove/scene": {"visible": True}, "/wheelset_markers": {"visible": False}}
+    live["configById"]["3D!wheelset"]["topics"] = base["configById"]["3D!wheelset"]["topics"]
+    assert live == base
