@@ -45,7 +45,7 @@ from ..recording import RecordingError
 from ..recording.runs import end_metadata, start_metadata
 from ..recording.topics import COMMANDS, OUTPUTS, topic_of
 from ..recording.writer import BagWriter
-from . import diagnostics, messages
+from . import cdr, diagnostics, messages
 from .live_view import LiveView
 from .markers import WheelsetMarkers
 from .parameters import coerced, descriptor, refusal, start_values
@@ -104,6 +104,8 @@ class SimNode(Node):
         self.add_on_set_parameters_callback(self._on_set_parameters)
         self.add_post_set_parameters_callback(self._post_set_parameters)
         self._steady = Clock(clock_type=ClockType.STEADY_TIME)
+        self.origin_ns = time.time_ns()  # moved to the start of stepping below
+        self._stamp_offset_ns = 0
         # publishers and the parameter services exist before the kernels are loaded (on a
         # first start: compiled, tens of seconds), and /diagnostics says what is going on
         self._make_publishers()
@@ -362,19 +364,28 @@ class SimNode(Node):
             self._record(self.subs[kind].topic_name,
                          serialize_message(messages.command(kind, value)), self.log_ns)
 
-    def _emit(self, pub, msg) -> None:
-        """Publish ``msg``; record and send to the live view the very same CDR bytes,
-        serialised once (no DDS hop in between).
+    def _wanted(self, pub) -> bool:
+        """Whether anyone takes ``pub``'s messages now: a subscriber (about 1 µs to ask),
+        the recorder, or a live-view client. Nothing is built for a topic no one takes.
         """
-        live = self._live is not None and self._live.wants(pub.topic_name)
-        if self._recorder is None and not live:
-            pub.publish(msg)
-            return
-        data = serialize_message(msg)
+        return (self._recorder is not None or pub.get_subscription_count() > 0
+                or (self._live is not None and self._live.wants(pub.topic_name)))
+
+    def _send(self, pub, data: bytes) -> None:
+        """Publish CDR ``data``, record the very same bytes and hand them to the live view
+        (one serialisation for all three, no DDS hop in between).
+        """
         pub.publish(data)
-        self._record(pub.topic_name, data, self.log_ns)
-        if live:
+        if self._recorder is not None:
+            self._record(pub.topic_name, data, self.log_ns)
+        if self._live is not None:
             self._live.log(pub.topic_name, data, self.now_ns)
+
+    def _emit(self, pub, msg) -> None:
+        """Serialise a message object once (the lower-rate and on-change topics:
+        markers, diagnostics, flags) and :meth:`_send` it.
+        """
+        self._send(pub, serialize_message(msg))
 
     def close_recorder(self) -> None:
         """Finish the bag (summary, metadata.yaml); safe to call twice."""
@@ -505,21 +516,24 @@ class SimNode(Node):
             return
         sample = self._safety.update(snap)
         self._sample = sample
-        at = messages.stamp(self.now_ns)
-        for topic, msg in self._tick_messages.build(snap, sample, at):
-            self._emit(self.pubs[topic], msg)
+        ns = self.now_ns
+        pubs = self.pubs
+        wanted = [topic for topic in messages.TickMessages.TOPICS if self._wanted(pubs[topic])]
+        for topic, data in self._tick_messages.encode(snap, sample, ns, wanted):
+            self._send(pubs[topic], data)
         publishes = self._steps // self._steps_per_publish
-        if self._publishes_per_marker and publishes % self._publishes_per_marker == 0:
-            self._emit(self.pubs["wheelset_markers"], self._markers.build(
-                at, snap, snap.distance, self._exaggeration))
-        if self.pub_clock is not None:
-            self._emit(self.pub_clock, messages.clock(at))
+        marker_tick = (self._publishes_per_marker
+                       and publishes % self._publishes_per_marker == 0)
+        if marker_tick and self._wanted(pubs["wheelset_markers"]):
+            self._emit(pubs["wheelset_markers"], self._markers.build(
+                messages.stamp(ns), snap, snap.distance, self._exaggeration))
+        if self.pub_clock is not None and self._wanted(self.pub_clock):
+            self._send(self.pub_clock, cdr.CLOCK.pack(*cdr.split_stamp(ns)))
         if self._live is not None:
-            self._live.time(self.now_ns)
-            if (self._publishes_per_marker and publishes % self._publishes_per_marker == 0
-                    and self._live.wants_scene()):
-                self._live.log_scene(*self._scene.build(self.now_ns, snap, snap.distance,
-                                                        self._exaggeration), self.now_ns)
+            self._live.time(ns)
+            if marker_tick and self._live.wants_scene():
+                self._live.log_scene(*self._scene.build(ns, snap, snap.distance,
+                                                        self._exaggeration), ns)
         # flange_contact: true from the first contact until none for flange_hold_time
         if snap.health.flange_contact:
             self._last_contact = self.sim_time
