@@ -7,6 +7,7 @@ neither indexes the arrays.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -82,45 +83,59 @@ class Snapshot:
         return [*self.left.coefficients, *self.right.coefficients]
 
 
-def _contact(out: np.ndarray, side: str) -> WheelContact:
-    first = Out[f"F11_{side}"]
-    return WheelContact(
-        float(out[Out[f"FX_{side}"]]), float(out[Out[f"FY_{side}"]]),
-        float(out[Out[f"N_{side}"]]), float(out[Out[f"MZ_{side}"]]),
-        tuple(float(v) for v in out[first:first + 4]),
-        (float(out[Out[f"A_AX_{side}"]]), float(out[Out[f"B_AX_{side}"]])),
-        float(out[Out[f"Y_{side}"]]), float(out[Out[f"Q_{side}"]]))
+# the slots read per snapshot, as plain ints (an IntEnum member costs a lookup each time)
+_CONTACT = {side: tuple(int(Out[f"{name}_{side}"]) for name in
+                        ("FX", "FY", "N", "MZ", "F11", "A_AX", "B_AX", "Y", "Q"))
+            for side in ("L", "R")}
+_O_Y, _O_Z, _O_ROLL, _O_YAW = (int(i) for i in (Out.Y_REL, Out.Z, Out.ROLL, Out.YAW_REL))
+_O_VY, _O_VZ, _O_VROLL, _O_VYAW = (int(i) for i in (Out.VY_REL, Out.VZ, Out.VROLL,
+                                                    Out.VYAW_REL))
+_O_AZ, _O_AROLL, _O_TRACK, _O_FLANGE = (int(i) for i in (Out.AZ, Out.AROLL, Out.TRACK_Y,
+                                                         Out.FLANGE))
+_O_NL, _O_NR = int(Out.N_L), int(Out.N_R)
+_S_X, _S_SPIN, _S_VX, _S_VY, _S_VYAW, _S_VSPIN, _S_DIST = (int(i) for i in (
+    State.X, State.SPIN, State.VX, State.VY, State.VYAW, State.VSPIN, State.DIST))
+_P_M, _P_IX, _P_IY, _P_IZ, _P_SPEED, _P_W, _P_DELTA = (int(i) for i in (
+    P.M, P.IX, P.IY, P.IZ, P.SPEED, P.W_EXT, P.DELTA))
+
+
+def _contact(o: list, side: str) -> WheelContact:
+    fx, fy, n, mz, f11, a, b, y, q = _CONTACT[side]
+    return WheelContact(o[fx], o[fy], o[n], o[mz], tuple(o[f11:f11 + 4]), (o[a], o[b]),
+                        o[y], o[q])
 
 
 def snapshot(time: float, p: np.ndarray, state: np.ndarray, rate: np.ndarray,
              out: np.ndarray) -> Snapshot:
     """Name the arrays of one evaluation (``rate`` = the state derivative, ``out`` its
-    outputs); z and roll follow seed Eqs. 21-22, spin is the perturbation theta.
+    outputs); z and roll follow seed Eqs. 21-22, spin is the perturbation theta. Read
+    through plain lists and int slots (a live node takes one per published instant:
+    numpy scalars and enum members one by one cost most of its 65 µs before).
     """
-    position = (state[State.X], out[Out.Y_REL], out[Out.Z], out[Out.ROLL], out[Out.YAW_REL],
-                state[State.SPIN])
-    velocity = (state[State.VX], out[Out.VY_REL], out[Out.VZ], out[Out.VROLL],
-                out[Out.VYAW_REL], state[State.VSPIN])
-    effort = (p[P.M] * rate[State.VX], p[P.M] * rate[State.VY], p[P.M] * out[Out.AZ],
-              p[P.IX] * out[Out.AROLL], p[P.IZ] * rate[State.VYAW], p[P.IY] * rate[State.VSPIN])
+    s, r, o = state.tolist(), rate.tolist(), out.tolist()
+    m, ix, iy, iz = float(p[_P_M]), float(p[_P_IX]), float(p[_P_IY]), float(p[_P_IZ])
     return Snapshot(
-        float(time), float(p[P.SPEED]), float(p[P.W_EXT]), float(state[State.DIST]),
-        float(out[Out.TRACK_Y]),
-        tuple(float(v) for v in position), tuple(float(v) for v in velocity),
-        tuple(float(v) for v in effort), _contact(out, "L"), _contact(out, "R"),
-        float(out[Out.FLANGE]), health(p, state, out))
+        float(time), float(p[_P_SPEED]), float(p[_P_W]), s[_S_DIST], o[_O_TRACK],
+        (s[_S_X], o[_O_Y], o[_O_Z], o[_O_ROLL], o[_O_YAW], s[_S_SPIN]),
+        (s[_S_VX], o[_O_VY], o[_O_VZ], o[_O_VROLL], o[_O_VYAW], s[_S_VSPIN]),
+        (m * r[_S_VX], m * r[_S_VY], m * o[_O_AZ], ix * o[_O_AROLL], iz * r[_S_VYAW],
+         iy * r[_S_VSPIN]),
+        _contact(o, "L"), _contact(o, "R"), o[_O_FLANGE], _health(float(p[_P_DELTA]), s, o))
 
 
 def health(p: np.ndarray, state: np.ndarray, out: np.ndarray) -> Health:
     """Flange contact (|y - y_t| > delta, seed Eq. 19) and validity: a finite state and
     both wheels loaded (N > 0). Derailment by the Y/Q criterion is ``safety.py``'s.
     """
-    y = float(out[Out.Y_REL])
-    delta = float(p[P.DELTA])
-    if not np.isfinite(state).all():
+    return _health(float(p[_P_DELTA]), state.tolist(), out.tolist())
+
+
+def _health(delta: float, state: list, out: list) -> Health:
+    y = out[_O_Y]
+    if not all(map(math.isfinite, state)):
         return Health(False, "none", float("nan"), False, "state is not finite")
     side = "left" if y > delta else "right" if y < -delta else "none"
     reason = ""
-    if out[Out.N_L] <= 0.0 or out[Out.N_R] <= 0.0:
-        reason = f"wheel lift (N_L = {out[Out.N_L]:.0f} N, N_R = {out[Out.N_R]:.0f} N)"
+    if out[_O_NL] <= 0.0 or out[_O_NR] <= 0.0:
+        reason = f"wheel lift (N_L = {out[_O_NL]:.0f} N, N_R = {out[_O_NR]:.0f} N)"
     return Health(side != "none", side, delta - abs(y), reason == "", reason)

@@ -58,6 +58,27 @@ def _contact_values(contact) -> tuple[float, ...]:
             0.0, 0.0, contact.spin_moment)
 
 
+# the slot values of each tick topic's template: (snap, sample, sec, nanosec) -> tuple
+_VALUES = {
+    "lateral_displacement": lambda snap, sample, sec, nsec: (snap.lateral_displacement,),
+    "yaw_angle": lambda snap, sample, sec, nsec: (snap.yaw_angle,),
+    "wheelset_state": lambda snap, sample, sec, nsec: (sec, nsec, *snap.position,
+                                                       *snap.velocity, *snap.effort),
+    "creep_forces/left": lambda snap, sample, sec, nsec: (sec, nsec,
+                                                          *_contact_values(snap.left)),
+    "creep_forces/right": lambda snap, sample, sec, nsec: (sec, nsec,
+                                                           *_contact_values(snap.right)),
+    "creep_coefficients": lambda snap, sample, sec, nsec: (*snap.left.coefficients,
+                                                           *snap.right.coefficients),
+    "track/lateral_alignment": lambda snap, sample, sec, nsec: (snap.track_alignment,),
+    "running_safety/y_over_q": lambda snap, sample, sec, nsec: sample.y_over_q,
+    "running_safety/track_shift_force": lambda snap, sample, sec, nsec: (
+        sample.track_shift_force,),
+    "running_safety/instability_rms": lambda snap, sample, sec, nsec: (
+        sample.instability_rms,),
+}
+
+
 class TickMessages:
     """The tick-rate messages of the topic table (``recording.topics``, rate ``tick``).
 
@@ -83,30 +104,21 @@ class TickMessages:
             "running_safety/y_over_q": cdr.float64_multi_array(RATIO_DIMS, 2),
             "running_safety/track_shift_force": cdr.FLOAT64,
             "running_safety/instability_rms": cdr.FLOAT64}
-        assert tuple(self.templates) == self.TOPICS
+        assert tuple(self.templates) == self.TOPICS == tuple(_VALUES)
+        self._encoders = [(topic, self.templates[topic].pack, _VALUES[topic])
+                          for topic in self.TOPICS]
 
     def encode(self, snap: Snapshot, sample: SafetySample, ns: int, wanted
                ) -> list[tuple[str, bytes]]:
         """(topic, CDR bytes) of the ``wanted`` topics of one instant stamped ``ns``, in
         publishing order; nothing is built for the others.
         """
-        sec, nsec = cdr.split_stamp(ns)
-        t = self.templates
-        values = {
-            "lateral_displacement": lambda: (snap.lateral_displacement,),
-            "yaw_angle": lambda: (snap.yaw_angle,),
-            "wheelset_state": lambda: (sec, nsec, *snap.position, *snap.velocity,
-                                       *snap.effort),
-            "creep_forces/left": lambda: (sec, nsec, *_contact_values(snap.left)),
-            "creep_forces/right": lambda: (sec, nsec, *_contact_values(snap.right)),
-            "creep_coefficients": lambda: tuple(snap.coefficients),
-            "track/lateral_alignment": lambda: (snap.track_alignment,),
-            "running_safety/y_over_q": lambda: tuple(sample.y_over_q),
-            "running_safety/track_shift_force": lambda: (sample.track_shift_force,),
-            "running_safety/instability_rms": lambda: (sample.instability_rms,),
-        }
-        return [(topic, t[topic].pack(*values[topic]())) for topic in self.TOPICS
-                if topic in wanted]
+        sec, nsec = ns // 1_000_000_000, ns % 1_000_000_000
+        out = []
+        for topic, pack, values in self._encoders:
+            if topic in wanted:
+                out.append((topic, pack(*values(snap, sample, sec, nsec))))
+        return out
 
     def objects(self, snap: Snapshot, sample: SafetySample, at: Time
                 ) -> list[tuple[str, object]]:
