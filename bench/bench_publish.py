@@ -8,8 +8,9 @@ wall time each:
 - at real-time factor 1, every topic at 1 kHz: the share of overrun ticks;
 - at factor 0 (as fast as possible), 100 Hz publishing: the factor reached;
 - at factor 1, 100 Hz: the node's CPU time per simulated second (``/proc``);
-- this tree only: the same with the EventsExecutor (``executor:=events``), and at factor 1,
-  100 Hz, with a Foxglove client (test/foxglove/live.mjs) subscribed to every channel.
+- this tree only: the same with rclpy's SingleThreadedExecutor (``executor:=
+  single_threaded``; the default is the EventsExecutor), and at factor 1, 100 Hz, with a
+  Foxglove client (test/foxglove/live.mjs) subscribed to every channel.
 
 The node's own counters come from its /diagnostics (ticks, overruns, sim time). Run:
 ``source .ci/env && python bench/bench_publish.py [--before REV] [--seconds S]``.
@@ -154,11 +155,12 @@ def main() -> None:
             print(f"  factor 1, 100 Hz: {r['factor 1 100 Hz']['cpu_per_sim_s'] * 1000:.0f} ms "
                   "CPU per simulated second", flush=True)
         after = results["after (this tree)"]
-        events = Run(ROOT, s, publish_rate=100.0, executor="events").measure()
-        events_1k = Run(ROOT, s, publish_rate=1000.0, executor="events").measure()
+        single = Run(ROOT, s, publish_rate=100.0, executor="single_threaded").measure()
+        single_1k = Run(ROOT, s, publish_rate=1000.0, executor="single_threaded").measure()
         fox = Run(ROOT, s, publish_rate=100.0).measure(foxglove=True)
-        print(f"after, EventsExecutor: factor 1, 100 Hz {events['cpu_per_sim_s'] * 1000:.0f} ms "
-              f"CPU per simulated second; 1 kHz {events_1k['overrun_pct']:.2f} % overruns")
+        print(f"after, SingleThreadedExecutor: factor 1, 100 Hz "
+              f"{single['cpu_per_sim_s'] * 1000:.0f} ms CPU per simulated second; 1 kHz "
+              f"{single_1k['overrun_pct']:.2f} % overruns")
         print(f"after, a Foxglove client on every channel: factor {fox['factor']:.3f}, "
               f"{fox['overrun_pct']:.2f} % overruns, {fox['cpu_per_sim_s'] * 1000:.0f} ms CPU "
               "per simulated second")

@@ -101,4 +101,4 @@
     record_split_duration: 0.0           # start a new .mcap file after this much sim time; 0 = never [s]
     foxglove_port: 0                     # Foxglove WebSocket server on this TCP port (8765 is Foxglove's); 0 = off [-]
     foxglove_host: 127.0.0.1             # address the Foxglove server binds to (0.0.0.0: every interface)
-    executor: single_threaded            # rclpy executor of `ros2 run`: SingleThreadedExecutor, or the experimental EventsExecutor (less CPU per tick)
+    executor: events                     # rclpy executor of `ros2 run`: Jazzy's EventsExecutor (rclpy.experimental; half the CPU per simulated second, bench/bench_publish.py), or SingleThreadedExecutor

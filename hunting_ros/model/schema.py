@@ -376,9 +376,9 @@ SCHEMA: tuple[Spec, ...] = (
          0, 65535),
     Spec("foxglove_host", "node", "str", "127.0.0.1", "",
          "address the Foxglove server binds to (0.0.0.0: every interface)"),
-    _c("executor", "node", "single_threaded", ("single_threaded", "events"),
-       "rclpy executor of `ros2 run`: SingleThreadedExecutor, or the experimental "
-       "EventsExecutor (less CPU per tick)"),
+    _c("executor", "node", "events", ("events", "single_threaded"),
+       "rclpy executor of `ros2 run`: Jazzy's EventsExecutor (rclpy.experimental; half the "
+       "CPU per simulated second, bench/bench_publish.py), or SingleThreadedExecutor"),
 )
 
 BY_NAME: dict[str, Spec] = {spec.name: spec for spec in SCHEMA}

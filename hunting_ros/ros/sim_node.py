@@ -53,6 +53,7 @@ from .qos import message_class, profile
 
 MAX_LAG = 0.5  # [s wall] backlog beyond which the node stops trying to catch up
 FAST_BUDGET = 0.02  # [s wall] stepping per tick when real_time_factor is 0
+MIN_TICK = 0.005  # [s wall] the shortest period of the stepping timer
 
 
 
@@ -128,7 +129,10 @@ class SimNode(Node):
         self._make_subscriptions()
         if self.settings.record:
             self._open_recorder(values)
-        self._tick_period = min(1.0 / rate, 0.01)
+        # one timer tick per published instant up to 200 Hz, several per tick above (an
+        # executor's wake-up costs as much as an instant's messages: at 1 kHz publishing
+        # they come in bursts of 5 every 5 ms, each stamped with its own sim time)
+        self._tick_period = min(max(1.0 / rate, MIN_TICK), 0.01)
         self._anchor()
         self._ready = True
         self._timer = self.create_timer(self._tick_period, self._on_tick, clock=self._steady)
