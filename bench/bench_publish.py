@@ -12,8 +12,13 @@ wall time each:
   single_threaded``; the default is the EventsExecutor), and at factor 1, 100 Hz, with a
   Foxglove client (test/foxglove/live.mjs) subscribed to every channel.
 
-The node's own counters come from its /diagnostics (ticks, overruns, sim time). Run:
-``source .ci/env && python bench/bench_publish.py [--before REV] [--seconds S]``.
+The node's own counters come from its /diagnostics (ticks, overruns, lag resets, sim
+time); each window runs from one diagnostics beat to another, timed at their arrival. The
+trees take turns, ``--repeat`` rounds, and the medians are printed with every run's figure:
+on this 2-core machine the same run varies up to 2x, because the node, the monitor and
+both processes' DDS threads share the cores (a reliable reader that falls behind makes the
+writer resend). Run: ``source .ci/env && python bench/bench_publish.py [--before REV]
+[--seconds S] [--repeat N] [--decode]``.
 """
 
 from __future__ import annotations
@@ -25,6 +30,7 @@ import random
 import shutil
 import signal
 import socket
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -35,12 +41,14 @@ os.environ.setdefault("ROS_DOMAIN_ID", str(random.randint(101, 200)))
 os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
 
 from diagnostic_msgs.msg import DiagnosticArray  # noqa: E402
+from rclpy.node import Node  # noqa: E402
 
-from hunting_ros.ros.inprocess import Probe, make_executor, ros_context, spin_until  # noqa: E402
+from hunting_ros.ros.inprocess import make_executor, ros_context, spin_until  # noqa: E402
 from hunting_ros.ros.qos import subscriber_view  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 TICKS = os.sysconf("SC_CLK_TCK")
+DECODE = [False]  # --decode: the monitor decodes every message (a Python tool's load)
 
 
 def _cpu_seconds(pid: int) -> float:
@@ -52,6 +60,34 @@ def _free_port() -> int:
     with socket.socket() as s:
         s.bind(("127.0.0.1", 0))
         return s.getsockname()[1]
+
+
+class Monitor:
+    """A monitoring process's view: every output topic subscribed raw (counted, not
+    decoded: the bench's own load on the 2 cores stays small and the same for both trees),
+    /diagnostics decoded with the wall time each arrived.
+    """
+
+    def __init__(self, ctx, raw: bool = True) -> None:
+        self.node = Node("bench_monitor", context=ctx)
+        self.counts = dict.fromkeys(subscriber_view(), 0)
+        self.diagnostics: list[tuple[dict, float]] = []
+        for topic, (cls, qos) in subscriber_view().items():
+            if topic == "/diagnostics":
+                self.node.create_subscription(DiagnosticArray, topic, self._diag, qos)
+            else:
+                self.node.create_subscription(cls, topic, self._counter(topic), qos,
+                                              raw=raw)
+
+    def _counter(self, topic: str):
+        def count(_data: bytes) -> None:
+            self.counts[topic] += 1
+        return count
+
+    def _diag(self, msg: DiagnosticArray) -> None:
+        pairs = {v.key: v.value for s in msg.status for v in s.values}
+        if "ticks" in pairs:
+            self.diagnostics.append((pairs, time.monotonic()))
 
 
 class Run:
@@ -73,16 +109,10 @@ class Run:
         client = None
         try:
             with ros_context() as ctx:
-                topics = subscriber_view()
-                topics["/diagnostics"] = (DiagnosticArray, topics["/diagnostics"][1])
-                probe = Probe(ctx, topics)
-                ex = make_executor(ctx, probe.node)
-
-                def pairs():
-                    last = probe.last("/diagnostics")
-                    return {} if last is None else {v.key: v.value for s in last.status
-                                                     for v in s.values}
-                if not spin_until(ex, lambda: "ticks" in pairs(), 300.0):
+                monitor = Monitor(ctx, raw=not DECODE[0])
+                ex = make_executor(ctx, monitor.node)
+                beats = monitor.diagnostics
+                if not spin_until(ex, lambda: beats, 300.0):
                     log.seek(0)
                     raise RuntimeError(f"the node did not run:\n{log.read()[-3000:]}")
                 if foxglove:
@@ -94,17 +124,17 @@ class Run:
                     client.stdin.write(json.dumps({"op": "subscribe", "topics": "all"}) + "\n")
                     client.stdin.flush()
                 spin_until(ex, lambda: False, 2.0)  # settle: discovery, first ticks
-                first = pairs()
-                cpu0, t0 = _cpu_seconds(proc.pid), time.monotonic()
-                n0 = probe.count("lateral_displacement")
-                spin_until(ex, lambda: time.monotonic() - t0 > self.seconds,
-                           self.seconds + 5)
-                # the diagnostics of the window's end (at most one beat late)
-                beat = len(probe.msgs["/diagnostics"])
-                spin_until(ex, lambda: len(probe.msgs["/diagnostics"]) > beat, 5.0)
-                wall, cpu = time.monotonic() - t0, _cpu_seconds(proc.pid) - cpu0
-                last = pairs()
-                received = probe.count("lateral_displacement") - n0
+                # the window: from one diagnostics beat to the one after ``seconds``, each
+                # taken at its arrival (the node sends them at about 1 Hz of wall time)
+                n = len(beats)
+                spin_until(ex, lambda: len(beats) > n, 5.0)
+                first, t0 = beats[-1]
+                cpu0 = _cpu_seconds(proc.pid)
+                n0 = monitor.counts["lateral_displacement"]
+                spin_until(ex, lambda: beats[-1][1] - t0 >= self.seconds, self.seconds + 5)
+                last, t1 = beats[-1]
+                cpu = _cpu_seconds(proc.pid) - cpu0
+                received = monitor.counts["lateral_displacement"] - n0
         finally:
             if client is not None:
                 client.kill()
@@ -113,11 +143,14 @@ class Run:
                 proc.wait(timeout=30)
             except subprocess.TimeoutExpired:
                 proc.kill()
+        wall = t1 - t0
         sim = float(last["sim_time_s"]) - float(first["sim_time_s"])
         ticks = int(last["ticks"]) - int(first["ticks"])
         overruns = int(last["overruns"]) - int(first["overruns"])
+        resets = int(last["lag_resets"]) - int(first["lag_resets"])
         return {"factor": sim / wall, "overrun_pct": 100.0 * overruns / max(ticks, 1),
-                "cpu_per_sim_s": cpu / max(sim, 1e-9), "received_per_s": received / wall}
+                "lag_resets": resets, "cpu_per_sim_s": cpu / max(sim, 1e-9),
+                "received_per_s": received / wall}
 
 
 def worktree(rev: str) -> Path:
@@ -128,33 +161,63 @@ def worktree(rev: str) -> Path:
     return path
 
 
+FIGURES = {  # name: node parameters (3dof dcc, the default case)
+    "1 kHz": {"publish_rate": 1000.0},
+    "unthrottled 100 Hz": {"publish_rate": 100.0, "real_time_factor": 0.0},
+    "factor 1 100 Hz": {"publish_rate": 100.0},
+}
+
+
+def _median(runs: list[dict], key: str) -> float:
+    return statistics.median(r[key] for r in runs)
+
+
+def _runs(runs: list[dict], key: str, fmt: str, scale: float = 1.0) -> str:
+    return ", ".join(format(r[key] * scale, fmt) for r in runs)
+
+
+def _show(label: str, runs: dict[str, list[dict]]) -> None:
+    k, u, c = runs["1 kHz"], runs["unthrottled 100 Hz"], runs["factor 1 100 Hz"]
+    resets = sum(r["lag_resets"] for r in k)
+    print(f"{label}, medians of {len(k)}:\n"
+          f"  factor 1, every topic at 1 kHz: {_median(k, 'overrun_pct'):.2f} % overrun ticks "
+          f"(runs: {_runs(k, 'overrun_pct', '.1f')}), factor {_median(k, 'factor'):.3f}, "
+          f"lag resets {resets}, lateral_displacement received "
+          f"{_median(k, 'received_per_s'):.0f}/s\n"
+          f"  factor 0, 100 Hz publishing: factor {_median(u, 'factor'):.2f} "
+          f"(runs: {_runs(u, 'factor', '.2f')})\n"
+          f"  factor 1, 100 Hz: {_median(c, 'cpu_per_sim_s') * 1000:.0f} ms CPU per simulated "
+          f"second (runs: {_runs(c, 'cpu_per_sim_s', '.0f', 1000.0)})", flush=True)
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--before", default="4baf43b",
                         help="the revision to compare with (default: before issue 22)")
     parser.add_argument("--seconds", type=float, default=10.0, help="wall time per figure")
+    parser.add_argument("--repeat", type=int, default=3,
+                        help="runs per figure and tree, interleaved (medians are printed)")
+    parser.add_argument("--decode", action="store_true",
+                        help="the monitor decodes every message into Python objects, as "
+                        "rclpy tools do (default: counts raw bytes, the least load)")
     args = parser.parse_args()
+    DECODE[0] = args.decode
     before = worktree(args.before)
     trees = {f"before ({args.before})": before, "after (this tree)": ROOT}
     s = args.seconds
-    results = {}
+    results = {label: {name: [] for name in FIGURES} for label in trees}
     try:
         for label, tree in trees.items():
             print(f"{label}: warming up (compiles its kernels on a first run) ...",
                   flush=True)
             Run(tree, 1.0, publish_rate=100.0).measure()
-            r = results[label] = {
-                "1 kHz overruns": Run(tree, s, publish_rate=1000.0).measure(),
-                "unthrottled 100 Hz": Run(tree, s, publish_rate=100.0,
-                                          real_time_factor=0.0).measure(),
-                "factor 1 100 Hz": Run(tree, s, publish_rate=100.0).measure(),
-            }
-            print(f"  factor 1, every topic at 1 kHz: {r['1 kHz overruns']['overrun_pct']:.2f} "
-                  f"% overrun ticks (factor {r['1 kHz overruns']['factor']:.3f})")
-            print(f"  factor 0, 100 Hz publishing: factor {r['unthrottled 100 Hz']['factor']:.2f}")
-            print(f"  factor 1, 100 Hz: {r['factor 1 100 Hz']['cpu_per_sim_s'] * 1000:.0f} ms "
-                  "CPU per simulated second", flush=True)
-        after = results["after (this tree)"]
+        for rep in range(args.repeat):  # interleaved: the machine's drift hits both trees
+            for name, params in FIGURES.items():
+                for label, tree in trees.items():
+                    results[label][name].append(Run(tree, s, **params).measure())
+            print(f"round {rep + 1} of {args.repeat} done", flush=True)
+        for label in trees:
+            _show(label, results[label])
         single = Run(ROOT, s, publish_rate=100.0, executor="single_threaded").measure()
         single_1k = Run(ROOT, s, publish_rate=1000.0, executor="single_threaded").measure()
         fox = Run(ROOT, s, publish_rate=100.0).measure(foxglove=True)
@@ -162,13 +225,15 @@ def main() -> None:
               f"{single['cpu_per_sim_s'] * 1000:.0f} ms CPU per simulated second; 1 kHz "
               f"{single_1k['overrun_pct']:.2f} % overruns")
         print(f"after, a Foxglove client on every channel: factor {fox['factor']:.3f}, "
-              f"{fox['overrun_pct']:.2f} % overruns, {fox['cpu_per_sim_s'] * 1000:.0f} ms CPU "
-              "per simulated second")
-        b = results[f"before ({args.before})"]
-        speedup = after["unthrottled 100 Hz"]["factor"] / b["unthrottled 100 Hz"]["factor"]
-        cpu = after["factor 1 100 Hz"]["cpu_per_sim_s"] / b["factor 1 100 Hz"]["cpu_per_sim_s"]
-        print(f"ratios after/before: unthrottled factor {speedup:.2f}x, CPU per simulated "
-              f"second at 100 Hz {cpu:.2f}x")
+              f"{fox['overrun_pct']:.2f} % overruns, lag resets {fox['lag_resets']}, "
+              f"{fox['cpu_per_sim_s'] * 1000:.0f} ms CPU per simulated second")
+        a, b = results["after (this tree)"], results[f"before ({args.before})"]
+        speedup = (_median(a["unthrottled 100 Hz"], "factor")
+                   / _median(b["unthrottled 100 Hz"], "factor"))
+        cpu = (_median(a["factor 1 100 Hz"], "cpu_per_sim_s")
+               / _median(b["factor 1 100 Hz"], "cpu_per_sim_s"))
+        print(f"ratios after/before (medians): unthrottled factor {speedup:.2f}x, CPU per "
+              f"simulated second at 100 Hz {cpu:.2f}x")
     finally:
         subprocess.run(["git", "-C", str(ROOT), "worktree", "remove", "--force", str(before)],
                        capture_output=True)

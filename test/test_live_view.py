@@ -455,3 +455,93 @@ def test_hostile_clients_never_stall_stepping(live_node):
             wait_for(ex, got_some, "data for a new client after the hostile ones", 20.0)
         finally:
             client.close()
+
+
+def test_replay_live_view_serves_the_recorded_bytes(tmp_path):
+    """replay_node with foxglove_port: one channel per replayed topic, its schema the
+    recorded text; every message Foxglove's client decodes equals the recorded one; the
+    server's time is the recorded log time; no client publishing offered; a parameter set
+    refused as read-only, with the reason.
+    """
+    from rclpy.serialization import deserialize_message
+
+    from hunting_ros.recording.reader import read_bag
+    from hunting_ros.ros.qos import message_class
+    from hunting_ros.ros.sim_node import SimNode
+
+    from rosutil import overrides
+
+    bag = tmp_path / "bag"
+    with ros_context() as ctx:
+        node = SimNode(context=ctx, parameter_overrides=overrides(
+            record=True, record_path=str(bag), real_time_factor=0.0, speed=55.0,
+            publish_rate=PUBLISH_RATE))
+        ex = make_executor(ctx, node)
+        wait_for(ex, lambda: node.sim_time > 2.0, "2 s of sim time", 120.0)
+        node.destroy_node()
+    rec = read_bag(bag)
+    recorded: dict[str, set[str]] = {}
+    schema_text = {}
+    for m in rec.messages:
+        channel = rec.channels[m.channel_id]
+        schema = rec.schemas[channel.schema_id]
+        schema_text[channel.topic] = schema.data.decode()
+        recorded.setdefault(channel.topic, set()).add(_canonical(_plain(deserialize_message(
+            m.data, message_class(schema.name)))))
+    first, last = rec.messages[0].log_time, rec.messages[-1].log_time
+    port = _free_port()
+    out = open(tmp_path / "replay.txt", "w")
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "hunting_ros.ros.entry", "replay_node", "--ros-args",
+         "-p", f"bag:={bag}", "-p", "loop:=true", "-p", f"foxglove_port:={port}"],
+        stdout=out, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL, cwd=tmp_path)
+    log = lambda: (tmp_path / "replay.txt").read_text()  # noqa: E731
+    client = None
+    try:
+        with ros_context() as ctx:
+            from rclpy.node import Node
+            waiter = Node("waiter", context=ctx)
+            ex = make_executor(ctx, waiter)
+            wait_for(ex, lambda: "Foxglove live view" in log() or proc.poll() is not None,
+                     "the replay's live view", 60.0, detail=log)
+            assert proc.poll() is None, log()
+            client = Client(f"ws://127.0.0.1:{port}")
+            wait_for(ex, lambda: client.find("advertise") is not None, "the channels", 30.0,
+                     detail=log)
+            info = client.find("serverInfo")
+            assert info["name"] == "/replay_node"
+            assert "clientPublish" not in info["capabilities"], info
+            channels = {c["topic"]: c for e in client.all("advertise") for c in e["channels"]}
+            assert set(channels) == set(recorded), (set(channels) ^ set(recorded))
+            for topic, channel in channels.items():
+                assert channel["schema"] == schema_text[topic], topic
+            client.send("subscribe", topics="all")
+            client.send("setParameters", parameters=[{"name": "rate", "value": 2.0}], id="r")
+            state = {}
+
+            def every_channel():
+                if len(client.all("summary")) > state.get("n", -1):
+                    state["n"] = len(client.all("summary"))
+                    client.send("summary")
+                s = client.find("summary")
+                return s is not None and all(
+                    s["topics"].get(t, {}).get("count", 0) >= 1 for t in recorded)
+            wait_for(ex, every_channel, "a message of every replayed topic", 30.0,
+                     detail=lambda: str(client.find("summary")))
+            wait_for(ex, lambda: client.find("parameterValues", id="r") is not None,
+                     "the answer to rate = 2")
+            assert client.find("parameterValues", id="r")["parameters"][0]["value"] == 1.0
+            assert any("read-only" in (e.get("message") or "") for e in client.all("status"))
+            summary = client.find("summary")
+    finally:
+        if client is not None:
+            client.close()
+        proc.send_signal(signal.SIGINT)
+        status = proc.wait(timeout=30)
+    assert status == 0, log()
+    for topic, entry in summary["topics"].items():
+        assert entry["errors"] == 0, (topic, entry.get("error"))
+        foreign = [item["message"] for item in entry["last"]
+                   if _canonical(item["message"]) not in recorded[topic]]
+        assert not foreign, (topic, foreign[:2])
+    assert summary["time"]["count"] > 0 and first <= int(summary["time"]["last"]) <= last

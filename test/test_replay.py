@@ -113,9 +113,12 @@ def test_selection_rate_loop_and_offset(real_time_bag):
 
 
 def test_replay_errors(tmp_path):
-    """No bag, a missing bag and a bad rate: one error line, exit 2."""
+    """No bag, a missing bag, a bad rate and a rate of the wrong type: one error line,
+    exit 2.
+    """
     env = dict(os.environ, PYTHONPATH=str(ROOT))
-    for args in ([], ["-p", f"bag:={tmp_path}/nothing"], ["-p", "bag:=x", "-p", "rate:=-1.0"]):
+    for args in ([], ["-p", f"bag:={tmp_path}/nothing"], ["-p", "bag:=x", "-p", "rate:=-1.0"],
+                 ["-p", "bag:=x", "-p", "rate:=fast"]):
         proc = subprocess.run([sys.executable, "-m", "hunting_ros.ros.replay_node",
                                "--ros-args", *args], env=env, capture_output=True, text=True,
                               timeout=60)
@@ -171,3 +174,28 @@ def test_replay_advertises_what_it_replays_and_can_leave_commands_out(tmp_path):
         without = {pub.topic_name for pub in replay.pubs.values()}
         replay.destroy_node()
     assert without == with_messages - {"/cmd/speed"}
+
+
+def test_replay_live_view_errors(real_time_bag, capsys):
+    """A live-view port out of range or taken: one error line naming it, exit 2 (the
+    node and the CLI alike).
+    """
+    import socket
+
+    from hunting_ros.cli import main as cli_main
+
+    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    with socket.socket() as taken:
+        taken.bind(("127.0.0.1", 0))
+        taken.listen()
+        port = taken.getsockname()[1]
+        for value, words in ((70000, "70000"), (port, f"{port}")):
+            proc = subprocess.run([sys.executable, "-m", "hunting_ros.ros.replay_node",
+                                   "--ros-args", "-p", f"bag:={real_time_bag}", "-p",
+                                   f"foxglove_port:={value}"], env=env, capture_output=True,
+                                  text=True, timeout=60)
+            assert proc.returncode == 2, proc.stderr
+            assert proc.stderr.strip().startswith("replay_node: error:"), proc.stderr
+            assert words in proc.stderr and "Traceback" not in proc.stderr, proc.stderr
+    assert cli_main(["replay", str(real_time_bag), "--foxglove", "70000"]) == 2
+    assert "--foxglove 70000" in capsys.readouterr().err

@@ -25,6 +25,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--no-commands", action="store_true",
                         help="leave out the recorded commands (cmd/...), which would command "
                         "a live sim_node beside the replay")
+    parser.add_argument("--foxglove", type=int, default=0, metavar="PORT",
+                        help="serve a live view of the replay to Foxglove on this port "
+                        "(ws://127.0.0.1:PORT; needs foxglove-sdk; default off)")
 
 
 def run(args: argparse.Namespace) -> int:
@@ -43,6 +46,12 @@ def run(args: argparse.Namespace) -> int:
                 f"skip_commands:={str(args.no_commands).lower()}"]
     if args.topics:
         ros_args += ["-p", f"topics:={args.topics}"]
+    if not 0 <= args.foxglove <= 65535:
+        print(f"hunting replay: error: --foxglove {args.foxglove}: a port is 0-65535",
+              file=sys.stderr)
+        return 2
+    if args.foxglove:
+        ros_args += ["-p", f"foxglove_port:={args.foxglove}"]
     child = subprocess.Popen([sys.executable, "-m", "hunting_ros.ros.replay_node", *ros_args])
     try:
         return child.wait()

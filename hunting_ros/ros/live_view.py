@@ -114,7 +114,8 @@ class LiveView:
     def __init__(self, name: str, host: str, port: int, outputs: dict[str, str],
                  commands: dict[str, str], get_parameters: Callable[[], dict[str, Any]],
                  apply: Callable[[str, Any], list[tuple[str, Any, str]]],
-                 latched: frozenset[str] = frozenset(), scene_topics: bool = True) -> None:
+                 latched: frozenset[str] = frozenset(), scene_topics: bool = True,
+                 definitions: dict[str, str] | None = None) -> None:
         try:
             import foxglove
             from foxglove.websocket import Capability
@@ -134,8 +135,8 @@ class LiveView:
         self._context = foxglove.Context()
         self.channels = {}
         for topic, type_name in outputs.items():
-            schema = foxglove.Schema(name=type_name, encoding="ros2msg",
-                                     data=msgdefs.definition(type_name).encode())
+            text = (definitions or {}).get(type_name) or msgdefs.definition(type_name)
+            schema = foxglove.Schema(name=type_name, encoding="ros2msg", data=text.encode())
             self.channels[topic] = foxglove.Channel(topic, schema=schema,
                                                     message_encoding="cdr",
                                                     context=self._context)
@@ -145,11 +146,13 @@ class LiveView:
             self.scene = SceneUpdateChannel("/foxglove/scene", context=self._context)
             self.transforms = FrameTransformsChannel("/foxglove/transforms",
                                                      context=self._context)
+        capabilities = [Capability.Parameters, Capability.Time]
+        if self._commands:
+            capabilities.append(Capability.ClientPublish)
         try:
             self.server = foxglove.start_server(
                 name=name, host=host, port=port, context=self._context,
-                capabilities=[Capability.Parameters, Capability.ClientPublish,
-                              Capability.Time],
+                capabilities=capabilities,
                 supported_encodings=["cdr", "json"], server_listener=_Listener(self),
                 message_backlog_size=BACKLOG)
         except Exception as exc:  # the SDK's own error type: port taken, bad address

@@ -7,6 +7,7 @@ import threading
 from collections.abc import Callable
 
 import rclpy
+from rclpy.exceptions import InvalidParameterTypeException, InvalidParameterValueException
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.signals import SignalHandlerOptions
@@ -52,8 +53,9 @@ def run_node(make_node: Callable[[], Node], name: str, args=None,
 
     The stop signals are caught before the node is built: a signal during start-up lets
     the start finish and then closes the node in order, so a recording is complete or was
-    never begun. A bad parameter, an unusable recording or a live view that cannot start
-    (its port taken): one error line, status 2.
+    never begun. A bad parameter (the schema's check, or rclpy's own of a descriptor's
+    range or type), an unusable recording or a live view that cannot start (its port
+    taken): one error line, status 2.
     """
     stop = stop or catch_stop_signals()
     rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
@@ -66,7 +68,8 @@ def run_node(make_node: Callable[[], Node], name: str, args=None,
         spin_until_signal(node, until=getattr(node, "finished", None), stop=stop)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
-    except (ParameterError, RecordingError, LiveViewError) as exc:
+    except (ParameterError, RecordingError, LiveViewError, InvalidParameterValueException,
+            InvalidParameterTypeException) as exc:
         print(f"{name}: error: {exc}", file=sys.stderr)
         status = 2
     finally:

@@ -88,6 +88,7 @@ class SimNode(Node):
         self._rejected = 0
         self._last_refusal = ""
         self._overruns = 0
+        self._wanted_now: tuple[list[str], bool] | None = None  # _tick_wanted, per tick
         self._ticks = 0
         self._lag_resets = 0
         self._resets = 0
@@ -369,17 +370,32 @@ class SimNode(Node):
                          serialize_message(messages.command(kind, value)), self.log_ns)
 
     def _wanted(self, pub) -> bool:
-        """Whether anyone takes ``pub``'s messages now: a subscriber (about 1 µs to ask),
-        the recorder, or a live-view client. Nothing is built for a topic no one takes.
+        """Whether anyone takes ``pub``'s messages now: a subscriber (about 1 µs to ask the
+        handle; 6 µs through ``Publisher.get_subscription_count``), the recorder, or a
+        live-view client. Nothing is built for a topic no one takes.
         """
-        return (self._recorder is not None or pub.get_subscription_count() > 0
+        return (self._recorder is not None or pub.handle.get_subscription_count() > 0
                 or (self._live is not None and self._live.wants(pub.topic_name)))
+
+    def _tick_wanted(self) -> tuple[list[str], bool]:
+        """The tick topics and whether /clock are :meth:`_wanted`, asked once per timer tick
+        (a tick publishes up to five instants at 1 kHz; a subscriber that matches mid-tick
+        gets the next tick's instants, as DDS discovery is no faster).
+        """
+        if self._wanted_now is None:
+            pubs = self.pubs
+            self._wanted_now = (
+                [topic for topic in messages.TickMessages.TOPICS if self._wanted(pubs[topic])],
+                self.pub_clock is not None and self._wanted(self.pub_clock))
+        return self._wanted_now
 
     def _send(self, pub, data: bytes) -> None:
         """Publish CDR ``data``, record the very same bytes and hand them to the live view
-        (one serialisation for all three, no DDS hop in between).
+        (one serialisation for all three, no DDS hop in between). The bytes go straight to
+        the publisher's handle (``Publisher.publish`` does the same after a type test, 5 µs
+        a message at 1 kHz x 10 topics); publishers are destroyed only on this thread.
         """
-        pub.publish(data)
+        pub.handle.publish_raw(data)
         if self._recorder is not None:
             self._record(pub.topic_name, data, self.log_ns)
         if self._live is not None:
@@ -448,6 +464,7 @@ class SimNode(Node):
     def _on_tick(self) -> None:
         start = time.monotonic()
         self._ticks += 1
+        self._wanted_now = None
         if self._hold_reason:
             self._anchor()
         elif self._rtf > 0.0:
@@ -522,7 +539,7 @@ class SimNode(Node):
         self._sample = sample
         ns = self.now_ns
         pubs = self.pubs
-        wanted = [topic for topic in messages.TickMessages.TOPICS if self._wanted(pubs[topic])]
+        wanted, clock = self._tick_wanted()
         for topic, data in self._tick_messages.encode(snap, sample, ns, wanted):
             self._send(pubs[topic], data)
         publishes = self._steps // self._steps_per_publish
@@ -531,7 +548,7 @@ class SimNode(Node):
         if marker_tick and self._wanted(pubs["wheelset_markers"]):
             self._emit(pubs["wheelset_markers"], self._markers.build(
                 messages.stamp(ns), snap, snap.distance, self._exaggeration))
-        if self.pub_clock is not None and self._wanted(self.pub_clock):
+        if clock:
             self._send(self.pub_clock, cdr.CLOCK.pack(*cdr.split_stamp(ns)))
         if self._live is not None:
             self._live.time(ns)
