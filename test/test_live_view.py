@@ -347,8 +347,9 @@ def _handshake(port: int) -> socket.socket:
 def test_hostile_clients_never_stall_stepping(live_node):
     """A client that never reads, one that sends garbage, an oversized frame, one that
     disconnects mid-frame, and a flood of parameter sets: the node keeps stepping at real
-    time (the ROS subscriber's message rate and /diagnostics' achieved factor), counts what
-    it dropped or could not read, and a well-behaved client still gets its data.
+    time (the ROS subscriber's message rate, /diagnostics' achieved factor, no lag reset),
+    counts what it dropped or could not read, and a well-behaved client still gets its
+    data.
     """
     from diagnostic_msgs.msg import DiagnosticArray
     from std_msgs.msg import Float64
@@ -369,6 +370,7 @@ def test_hostile_clients_never_stall_stepping(live_node):
                                              for v in s.values}
         wait_for(ex, lambda: "foxglove_sent" in pairs(), "the node running", 120.0,
                  detail=log)
+        resets_before = int(pairs()["lag_resets"])
         sockets = []
         slow = connect(url, subprotocols=["foxglove.sdk.v1"], max_size=None)
         advertised = []
@@ -438,7 +440,10 @@ def test_hostile_clients_never_stall_stepping(live_node):
         p = pairs()
         assert int(p["foxglove_commands"]) + int(p["foxglove_dropped"]) == COMMAND_FLOOD, p
         assert int(p["foxglove_malformed"]) == 2, p  # the oversized and the short command
-        assert int(p["overruns"]) <= 0.01 * int(p["ticks"]), p
+        # never stalled: a blocked node thread falls MAX_LAG (0.5 s) behind and resets its
+        # schedule; the share of overrun ticks depends on the machine's load, and is a
+        # benchmark figure (bench/bench_publish.py), not a test's
+        assert int(p["lag_resets"]) == resets_before, p
         client = Client(url)  # and a well-behaved client still gets its data
         try:
             wait_for(ex, lambda: client.find("advertise") is not None, "the channels")
