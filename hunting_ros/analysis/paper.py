@@ -12,6 +12,7 @@ from collections.abc import Callable
 from pathlib import Path
 
 from ..model.params import Config, to_flat
+from ..model.wheel_rail import flange_clearance
 from .critical_speed import PAPER_LOADS
 from .plots import bifurcation_figure, continuation_figure, phase_portrait_figure
 from .report import continuation_markdown, critical_speeds_markdown
@@ -44,7 +45,7 @@ def continuation_figures(outdir: str | Path, config: Config, jobs: int = 1,
             continuation_figure([r for r in results if (r.model, r.contact) ==
                                  (model, contact)],
                                 out / f"continuation_{model}_{contact}.png",
-                                delta=config.wheelset.delta, sweeps=sweeps,
+                                delta=flange_clearance(config), sweeps=sweeps,
                                 title=f"{model.upper()} {contact.upper()}, axle loads 0, 18, "
                                 "120 kN")
     (out / "continuation.json").write_text(json.dumps([r.to_json() for r in results]))
@@ -74,7 +75,7 @@ def paper_figures(outdir: str | Path, config: Config | None = None, jobs: int = 
     results = sweep(cases, speeds, duration, config, jobs, scheduler, progress,
                     keep_track=True)
     by = {(r.case.model, r.case.contact, r.case.axle_load): r for r in results}
-    delta = config.wheelset.delta
+    delta = flange_clearance(config)
     bifurcation_figure([by[("2dof", c, w)] for c in CONTACTS for w in PAPER_LOADS],
                        out / "fig06_simplified_scc_vs_dcc.png", delta=delta, frequency=False,
                        title="seed Fig. 6: simplified (2DOF) model, SCC vs DCC, three loads")

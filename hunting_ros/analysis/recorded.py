@@ -17,6 +17,7 @@ import numpy as np
 
 from ..model.params import Config
 from ..model.safety import Limits
+from ..model.wheel_rail import flange_clearance
 from .critical_speed import linear_critical_speed
 from .results import RampAnalysis, RampPoint
 from .steady import crossing_frequency
@@ -34,7 +35,7 @@ def analyze_recording(config: Config, t: np.ndarray, y: np.ndarray, vy: np.ndarr
     limits of each load (``model.safety.Limits``) and each load's linear critical speed.
     """
     opt = config.options
-    return analyze_ramp(t, y, vy, speed, load, config.wheelset.delta, safety,
+    return analyze_ramp(t, y, vy, speed, load, flange_clearance(config), safety,
                         lambda w: Limits.of(config, w), opt.model, opt.contact,
                         lambda w: linear_critical_speed(config, w).speed)
 

@@ -25,6 +25,7 @@ import numpy as np
 from ..model.integrate import Trace, trace, trace_lanes
 from ..model.linear import hunting_mode
 from ..model.params import Config, from_flat, to_flat
+from ..model.wheel_rail import flange_clearance
 from .critical_speed import linear_critical_speed
 from .results import Case, CaseResult, Portrait, RampRun, SweepPoint
 from .steady import (
@@ -145,7 +146,7 @@ def _point_result(config: Config, speed: float, branch: str, run: Trace, st,
         if doubling_verdict(config, speed, run.state, 1.0 / frequency) != "period_doubling":
             steady = "unsettled"
     return SweepPoint(speed, branch, amplitude, float(np.abs(yaw[part]).max() * scale),
-                      y_peaks, frequency, bool(hunting and y_max > config.wheelset.delta),
+                      y_peaks, frequency, bool(hunting and y_max > flange_clearance(config)),
                       steady, bool(hunting), simulated)
 
 
@@ -272,7 +273,7 @@ def run_portrait(flat: dict, case: Case, speed: float, duration: float = 30.0,
     """Trajectory for a phase portrait (y, y_dot, psi, psi_dot), seed Fig. 13."""
     config = _config(flat, case, speed=speed)
     run = trace(config, duration, SAMPLE_DT, y0)
-    return Portrait(run.y, run.vy, run.yaw, run.vyaw, config.wheelset.delta)
+    return Portrait(run.y, run.vy, run.yaw, run.vyaw, flange_clearance(config))
 
 
 # ----- the sweep of many cases -----

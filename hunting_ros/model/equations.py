@@ -24,7 +24,7 @@ from numba import njit
 
 from .contact import hertz_scale, shape_factors, shape_series
 from .forces import LINEAR, creep_saturation, damper_force, flange_force
-from .layout import N_PARAM, N_STATE, Out, P, State
+from .layout import N_GEOM, N_PARAM, N_STATE, Geom, Out, P, State
 
 # the kernels read the state in State order, from an array or a tuple (the integrator's)
 assert [int(v) for v in State] == list(range(9)), "state_values and the derivative tuples"
@@ -123,6 +123,56 @@ def track_at(p, distance):
 
 
 @njit(cache=True, inline="always")
+def _hermite(p, i, j, h00, h10, h01, h11):
+    """A table column between its nodes: value at i, slope at i + N_GEOM, and at j."""
+    return h00 * p[i] + h10 * p[i + N_GEOM] + h01 * p[j] + h11 * p[j + N_GEOM]
+
+
+@njit(cache=True, inline="always")
+def geometry_at(p, y):
+    """The contact geometry at the lateral shift ``y`` (relative to the track) from the
+    table at ``p[P.GEOM_OFF]`` (MODEL.md 12): the columns of ``layout.Geom`` in order, then
+    d phi/dy and d2 phi/dy2. Cubic Hermite on the table's values and slopes (node by node:
+    the N_GEOM values, then the N_GEOM slopes, so an evaluation reads two short runs);
+    beyond the table the end interval's cubic goes on (the snapshot's health check stops a
+    run that leaves it).
+    """
+    n = int(p[P.GEOM_N])
+    h = p[P.GEOM_GRID]
+    u = (y - p[P.GEOM_Y0]) / h
+    k = int(math.floor(u))
+    if k < 0:
+        k = 0
+    elif k > n - 2:
+        k = n - 2
+    t = u - k
+    t2 = t * t
+    t3 = t2 * t
+    h00 = 2 * t3 - 3 * t2 + 1
+    h10 = h * (t3 - 2 * t2 + t)
+    h01 = 3 * t2 - 2 * t3
+    h11 = h * (t3 - t2)
+    i = int(p[P.GEOM_OFF]) + 2 * N_GEOM * k
+    j = i + 2 * N_GEOM
+    rl = _hermite(p, i + Geom.RL, j + Geom.RL, h00, h10, h01, h11)
+    rr = _hermite(p, i + Geom.RR, j + Geom.RR, h00, h10, h01, h11)
+    al = _hermite(p, i + Geom.AL, j + Geom.AL, h00, h10, h01, h11)
+    ar = _hermite(p, i + Geom.AR, j + Geom.AR, h00, h10, h01, h11)
+    tm = _hermite(p, i + Geom.TM, j + Geom.TM, h00, h10, h01, h11)
+    g = _hermite(p, i + Geom.G, j + Geom.G, h00, h10, h01, h11)
+    phi = _hermite(p, i + Geom.PHI, j + Geom.PHI, h00, h10, h01, h11)
+    c = _hermite(p, i + Geom.C, j + Geom.C, h00, h10, h01, h11)
+    sd = _hermite(p, i + Geom.SD, j + Geom.SD, h00, h10, h01, h11)
+    f0, f1 = p[i + Geom.PHI], p[j + Geom.PHI]
+    d0, d1 = h * p[i + N_GEOM + Geom.PHI], h * p[j + N_GEOM + Geom.PHI]
+    dphi = ((6 * t2 - 6 * t) * f0 + (3 * t2 - 4 * t + 1) * d0 + (6 * t - 6 * t2) * f1
+            + (3 * t2 - 2 * t) * d1) / h
+    ddphi = ((12 * t - 6) * f0 + (6 * t - 4) * d0 + (6 - 12 * t) * f1 + (6 * t - 2) * d1) \
+        / (h * h)
+    return rl, rr, al, ar, tm, g, phi, c, sd, dphi, ddphi
+
+
+@njit(cache=True, inline="always")
 def equations_2dof(s, p, out, dcc, want_out):
     """Simplified 2DOF model (y, psi), seed section 3 with the switches of MODEL.md section 5.
 
@@ -151,30 +201,66 @@ def equations_2dof(s, p, out, dcc, want_out):
     f11, f12, f22, f33, a_ax, b_ax = _coefficients(p, dcc, normal,
                                                   _shape(p, sin2, 1.0 - 2.0 * sin2, dcc), True)
     spin = p[P.SW_SPIN]
+    table = p[P.GEOM_N] > 0.0
+    if table:  # the contact-geometry table (MODEL.md 12): per-wheel radii and levers
+        rl, rr, al, ar, tm, g, phi, c, sd, dphi, ddphi = geometry_at(p, y_r)
+    else:  # the seed's cone: contact fixed at +-a (the names as the table's)
+        rl, rr, al, ar = lam * y_r, -lam * y_r, a, a
+        tm = p[P.SIN_DELTA0] / p[P.COS_DELTA0]
+        g = phi = kphi * y_r
+        c, sd, dphi, ddphi = r0 + a * lam, 0.0, kphi, 0.0
     # lateral creepage, seed Eq. 27 linearised; roll rate from seed Eq. 22 when switched on
-    roll_gain = 1.0 + p[P.SW_ROLL] * (r0 + a * lam) * kphi
+    if table:
+        roll_gain = 1.0 + p[P.SW_ROLL] * c * dphi
+    else:
+        roll_gain = 1.0 + p[P.SW_ROLL] * (r0 + a * lam) * kphi
     xi_y = roll_gain * vy_r / speed - yaw_r
-    xi_x = a * vyaw_r / speed + lam * y_r / r0  # minus seed Eq. 26 left, Eq. 29 right
-    xi_sp = vyaw_r / speed  # seed Eqs. 28, 31; the conicity parts cancel between the wheels
+    if table:  # per wheel; the seed's right wheel is the left one mirrored
+        xi_x = al * vyaw_r / speed + rl / r0
+        xi_xr = ar * vyaw_r / speed - rr / r0
+    else:
+        xi_x = a * vyaw_r / speed + lam * y_r / r0  # minus seed Eq. 26 left, Eq. 29 right
+        xi_xr = xi_x
+    xi_sp = vyaw_r / speed + sd  # seed Eqs. 28, 31; the conicity parts the wheels share cancel
     fy = -f11 * xi_y - spin * f12 * xi_sp  # seed Eq. 24, per wheel
     mz = spin * (f12 * xi_y - f22 * xi_sp)  # seed Eq. 25, per wheel
     fx = f33 * xi_x  # seed Eq. 23 on the left wheel; the right one is opposite
+    fxr = -f33 * xi_xr
     if law != LINEAR:  # MODEL.md 11: both wheels have the same resultant here
         k = creep_saturation(law, p[P.MU], normal, fx, fy, p[P.POLACH_KA], p[P.POLACH_KS],
                              p[P.POLACH_A], p[P.POLACH_B],
                              speed * math.sqrt(xi_x * xi_x + xi_y * xi_y))
         fx *= k
+        fxr *= k
         fy *= k
         mz *= k
-    flange = flange_force(y_r, p[P.DELTA], p[P.KR])
+    if table:  # the spring beyond the flange points (or +-delta): MODEL.md 12
+        flange = 0.0
+        if y_r > p[P.FLANGE_L]:
+            flange = p[P.KR] * (y_r - p[P.FLANGE_L])
+        elif y_r < p[P.FLANGE_R]:
+            flange = p[P.KR] * (y_r - p[P.FLANGE_R])
+    else:
+        flange = flange_force(y_r, p[P.DELTA], p[P.KR])
     susp_y = -2.0 * (p[P.KY] * y + p[P.CY] * vy)  # seed Eq. 17
-    grav_y = -p[P.SW_GRAV] * weight * kphi * y_r  # lateral parts of N_L, N_R (seed Eqs. 5-6)
+    # lateral parts of N_L, N_R (seed Eqs. 5-6); on a table the wheels' vertical loads
+    # weight / 2 each times the contact slopes, the flange's among them (MODEL.md 12)
+    if table:
+        grav_y = -p[P.SW_GRAV] * weight * g
+    else:
+        grav_y = -p[P.SW_GRAV] * weight * kphi * y_r
     ay = (2.0 * fy + susp_y + grav_y - flange) / m  # seed Eq. 12
     damper = damper_force(b * vyaw, p[P.C1], p[P.C2], p[P.C3], p[P.C4])  # V_psi = b psi_dot
-    gyro = -p[P.SW_GYRO] * p[P.IY] * (speed / r0) * kphi * vy_r
-    myaw = (-2.0 * a * fx + 2.0 * mz + gyro
-            - 2.0 * p[P.KPSI] * b * b * yaw  # seed Eq. 18
-            - 2.0 * b * damper)
+    if table:
+        gyro = -p[P.SW_GYRO] * p[P.IY] * (speed / r0) * dphi * vy_r
+        myaw = (-(al * fx - ar * fxr) + 2.0 * mz + gyro
+                - 2.0 * p[P.KPSI] * b * b * yaw  # seed Eq. 18
+                - 2.0 * b * damper)
+    else:
+        gyro = -p[P.SW_GYRO] * p[P.IY] * (speed / r0) * kphi * vy_r
+        myaw = (-2.0 * a * fx + 2.0 * mz + gyro
+                - 2.0 * p[P.KPSI] * b * b * yaw  # seed Eq. 18
+                - 2.0 * b * damper)
     # the derivative in State order: x, y, psi, theta, their rates, distance
     ds = (0.0, vy, vyaw, 0.0, 0.0, ay, myaw / p[P.IZ], 0.0, speed)  # seed Eq. 16, phi = 0
     if want_out:
@@ -185,26 +271,23 @@ def equations_2dof(s, p, out, dcc, want_out):
         out[Out.FX_L] = fx
         out[Out.FY_L] = fy
         out[Out.MZ_L] = mz
-        out[Out.FX_R] = -fx
+        out[Out.FX_R] = fxr
         out[Out.FY_R] = fy
         out[Out.MZ_R] = mz
         out[Out.FLANGE] = flange
         out[Out.Z] = 0.0
         out[Out.VZ] = 0.0
-        out[Out.ROLL] = kphi * y_r
-        out[Out.VROLL] = kphi * vy_r
+        out[Out.ROLL] = phi
+        out[Out.VROLL] = dphi * vy_r
         out[Out.AZ] = 0.0
-        out[Out.AROLL] = kphi * (ay - speed * speed * ddyt)
+        out[Out.AROLL] = dphi * (ay - speed * speed * ddyt) + ddphi * vy_r * vy_r
         # wheel forces of the rails in the track frame (running safety): the normal loads'
         # lateral parts -N sin(delta0 + phi) left and +N sin(delta0 - phi) right
         # (linearised; they sum to grav_y), the flange force on the flanging wheel;
         # sum Y = m y_dd - susp_y
         half = 0.5 * p[P.SW_GRAV] * weight
-        tan_d0 = p[P.SIN_DELTA0] / p[P.COS_DELTA0]
-        out[Out.Y_L] = fy - half * (tan_d0 + kphi * y_r) - (
-            flange if y_r > 0.0 else 0.0)
-        out[Out.Y_R] = fy + half * (tan_d0 - kphi * y_r) - (
-            flange if y_r < 0.0 else 0.0)
+        out[Out.Y_L] = fy - half * (tm + g) - (flange if y_r > 0.0 else 0.0)
+        out[Out.Y_R] = fy + half * (tm - g) - (flange if y_r < 0.0 else 0.0)
         out[Out.Q_L] = 0.5 * weight
         out[Out.Q_R] = 0.5 * weight
         out[Out.TRACK_Y] = yt

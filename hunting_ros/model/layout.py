@@ -48,17 +48,46 @@ DERIVED_SLOTS = (
     ("STATIC_SCALE_LOAD", "the W_EXT STATIC_SCALE holds for (any other: computed afresh)"),
     ("SHAPE_UMAX", "sin^2(psi) up to which the shape table holds (0: the formulas)"),
     ("SHAPE_TSCALE", "2 / SHAPE_UMAX: sin^2(psi) to the table's variable t + 1"),
+    ("GEOM_N", "shifts of the contact-geometry table appended after the track table (0: "
+               "the seed's cone formulas)"),
+    ("GEOM_Y0", "the table's first lateral shift [m]"),
+    ("GEOM_GRID", "distance between the table's shifts [m]"),
+    ("GEOM_OFF", "index of the table in the packed vector"),
+    ("FLANGE_L", "lateral shift beyond which the flange spring k_r acts on the left "
+                 "wheel: delta, or the table's flange point [m]"),
+    ("FLANGE_R", "and on the right wheel (negative) [m]"),
 ) + tuple((f"SHAPE_{i}", "coefficient of the shape table (contact.shape_table)")
           for i in range(SHAPE_SIZE))
 
 # The packed parameter vector read by the kernels (built by ``system.pack``): the schema's
 # slots in schema order (SPEED, W_EXT, M, ..., a choice as its index: MODEL3 = 1 for 3dof,
 # DCC = 1 for dcc), then DERIVED_SLOTS. A track irregularity's table (y_t, dy_t/ds,
-# d2y_t/ds2, TRACK_N samples each, model/track.py) follows at index N_PARAM.
+# d2y_t/ds2, TRACK_N samples each, model/track.py) follows at index N_PARAM, then the
+# contact-geometry table (GEOM_N shifts; per shift the values of the columns of Geom, then
+# their slopes d/dy: model/wheel_rail.kernel_geometry) at GEOM_OFF.
 P = IntEnum("P", [s.slot for s in packed_slots()] + [name for name, _ in DERIVED_SLOTS],
             module=__name__, qualname="P", start=0)
 
 N_PARAM = len(P)
+
+
+class Geom(IntEnum):
+    """Columns of the contact-geometry table the 2dof kernels read (MODEL.md 12), each a
+    function of the lateral shift y of the wheelset relative to the track.
+    """
+
+    RL = 0  # r_L - r0: left rolling radius over the nominal [m]
+    RR = 1  # r_R - r0 [m]
+    AL = 2  # lateral distance of the left contact point from the wheelset centre [m]
+    AR = 3  # of the right one [m]
+    TM = 4  # (tan(gamma_L + phi) + tan(gamma_R - phi)) / 2: mean contact slope, track frame
+    G = 5  # (tan(gamma_L + phi) - tan(gamma_R - phi)) / 2: the normal loads' lateral part
+    PHI = 6  # roll angle phi [rad]
+    C = 7  # the roll rate's lever in the lateral creepage, r + a tan(gamma) (mean) [m]
+    SD = 8  # (sin gamma_R - sin gamma_L) / (2 r0): spin creepage the wheels do not share [1/m]
+
+
+N_GEOM = len(Geom)
 
 
 class Out(IntEnum):

@@ -95,8 +95,15 @@ _O_AZ, _O_AROLL, _O_TRACK, _O_FLANGE = (int(i) for i in (Out.AZ, Out.AROLL, Out.
 _O_NL, _O_NR = int(Out.N_L), int(Out.N_R)
 _S_X, _S_SPIN, _S_VX, _S_VY, _S_VYAW, _S_VSPIN, _S_DIST = (int(i) for i in (
     State.X, State.SPIN, State.VX, State.VY, State.VYAW, State.VSPIN, State.DIST))
-_P_M, _P_IX, _P_IY, _P_IZ, _P_SPEED, _P_W, _P_DELTA = (int(i) for i in (
-    P.M, P.IX, P.IY, P.IZ, P.SPEED, P.W_EXT, P.DELTA))
+_P_M, _P_IX, _P_IY, _P_IZ, _P_SPEED, _P_W = (int(i) for i in (
+    P.M, P.IX, P.IY, P.IZ, P.SPEED, P.W_EXT))
+_P_GEOM_N, _P_GEOM_Y0 = int(P.GEOM_N), int(P.GEOM_Y0)
+_P_FLANGE_L, _P_FLANGE_R = int(P.FLANGE_L), int(P.FLANGE_R)
+
+
+def _table_limit(p) -> float:
+    """The largest |y - y_t| the contact-geometry table covers (inf: the seed's formulas)."""
+    return -float(p[_P_GEOM_Y0]) if p[_P_GEOM_N] > 0.0 else math.inf
 
 
 def _contact(o: list, side: str) -> WheelContact:
@@ -120,22 +127,30 @@ def snapshot(time: float, p: np.ndarray, state: np.ndarray, rate: np.ndarray,
         (s[_S_VX], o[_O_VY], o[_O_VZ], o[_O_VROLL], o[_O_VYAW], s[_S_VSPIN]),
         (m * r[_S_VX], m * r[_S_VY], m * o[_O_AZ], ix * o[_O_AROLL], iz * r[_S_VYAW],
          iy * r[_S_VSPIN]),
-        _contact(o, "L"), _contact(o, "R"), o[_O_FLANGE], _health(float(p[_P_DELTA]), s, o))
+        _contact(o, "L"), _contact(o, "R"), o[_O_FLANGE], _health(p, s, o))
 
 
 def health(p: np.ndarray, state: np.ndarray, out: np.ndarray) -> Health:
     """Flange contact (|y - y_t| > delta, seed Eq. 19) and validity: a finite state and
     both wheels loaded (N > 0). Derailment by the Y/Q criterion is ``safety.py``'s.
     """
-    return _health(float(p[_P_DELTA]), state.tolist(), out.tolist())
+    return _health(p, state.tolist(), out.tolist())
 
 
-def _health(delta: float, state: list, out: list) -> Health:
+def _health(p, state: list, out: list) -> Health:
+    """Flange contact beyond the flange spring's hold (+-delta, or a profiles table's
+    flange points), validity (finite, both wheels loaded, within the table).
+    """
     y = out[_O_Y]
     if not all(map(math.isfinite, state)):
         return Health(False, "none", float("nan"), False, "state is not finite")
-    side = "left" if y > delta else "right" if y < -delta else "none"
+    left, right = float(p[_P_FLANGE_L]), float(p[_P_FLANGE_R])
+    limit = _table_limit(p)
+    side = "left" if y > left else "right" if y < right else "none"
     reason = ""
     if out[_O_NL] <= 0.0 or out[_O_NR] <= 0.0:
         reason = f"wheel lift (N_L = {out[_O_NL]:.0f} N, N_R = {out[_O_NR]:.0f} N)"
-    return Health(side != "none", side, delta - abs(y), reason == "", reason)
+    elif abs(y) > limit:
+        reason = (f"lateral shift {1000 * y:.2f} mm beyond the contact-geometry table's "
+                  f"+-{1000 * limit:.1f} mm (lateral_shift_max)")
+    return Health(side != "none", side, min(left - y, y - right), reason == "", reason)

@@ -110,5 +110,7 @@ class Flow:
 
     @property
     def delta(self) -> float:
-        """The flange clearance [m]."""
-        return float(self.p[P.DELTA])
+        """The flange clearance [m]: where the flange spring takes hold, the nearer side
+        (delta, or a profiles table's flange points: MODEL.md 12).
+        """
+        return min(float(self.p[P.FLANGE_L]), -float(self.p[P.FLANGE_R]))

@@ -329,6 +329,17 @@ SCHEMA: tuple[Spec, ...] = (
     _f("profile_smoothing", "wheel_rail", 0.0, "-",
        "smoothing-spline penalty for measured profile files (0: interpolate the points)",
        0.0, 1e3),
+    _c("contact_geometry", "wheel_rail", "auto", ("auto", "seed", "cone_table", "profiles"),
+       "what the dynamics take the contact geometry from: seed (the seed's cone formulas, "
+       "contact fixed at +-a; cone on knife_edge only), cone_table (the same geometry "
+       "tabulated and interpolated as profiles are: the check of the table path), profiles "
+       "(the contact-geometry table of the profiles, contact point moving; 2dof only so "
+       "far); auto = seed for the cone on knife_edge, profiles otherwise (MODEL.md 12)"),
+    _c("flange_model", "wheel_rail", "auto", ("auto", "clearance", "geometry"),
+       "where the flange spring k_r takes hold: clearance (the seed's dead band, "
+       "delta) or geometry (the profiles' flange point, where the contact angle "
+       "is steepest; a profiles table only); auto = clearance with the seed's cone, "
+       "geometry with profiles (MODEL.md 12)"),
     # --- running safety ---
     _c("y_over_q_criterion", "safety", "en14363", ("en14363", "nadal"),
        "derailment limit of the 2 m sliding mean of Y/Q: en14363 (y_over_q_limit) or "

@@ -23,6 +23,7 @@ from .layout import N_PARAM, P
 from .params import Config, ParameterError, to_flat
 from .schema import packed_slots
 from .track import table as track_table
+from .wheel_rail import geometry_source, kernel_geometry
 
 
 def hertz_constants(config: Config) -> tuple[float, float, float, float]:
@@ -92,7 +93,20 @@ def pack(config: Config) -> np.ndarray:
     tr = config.track
     table = track_table(tr.track_irregularity, tr.track_scale, tr.track_seed, tr.track_file,
                         tr.track_min_wavelength, tr.track_max_wavelength)
-    p = np.full(N_PARAM + (0 if table is None else 3 * len(table.y)), np.nan)
+    geometry = kernel_geometry(config)  # None: the seed's cone formulas
+    _, flange = geometry_source(config)
+    if flange == "geometry" and not math.isfinite(geometry.flange[0] - geometry.flange[1]):
+        if config.wheel_rail.flange_model == "geometry":
+            raise ParameterError(
+                f"flange_model geometry: wheel {config.wheel_rail.wheel_profile!r} on rail "
+                f"{config.wheel_rail.rail_profile!r} has no flange contact (no contact angle "
+                f"of 45 degrees or more within lateral_shift_max); use clearance")
+        flange = "clearance"  # auto on flangeless profiles: the seed's dead band
+    delta = config.wheelset.delta
+    flange_l, flange_r = geometry.flange if flange == "geometry" else (delta, -delta)
+    n_track = 0 if table is None else 3 * len(table.y)
+    n_geom = 0 if geometry is None else geometry.values.size * 2
+    p = np.full(N_PARAM + n_track + n_geom, np.nan)
     flat = to_flat(config)
     for entry in packed_slots():
         p[P[entry.slot]] = _slot_value(entry, flat[entry.name])
@@ -109,6 +123,12 @@ def pack(config: Config) -> np.ndarray:
         "CZ": ws.lam * ws.a / (ws.a - ws.lam * ws.r0) ** 2,  # seed Eq. 21
         "TRACK_N": 0.0 if table is None else float(len(table.y)),
         "TRACK_GRID": 0.0 if table is None else table.grid,
+        "GEOM_N": 0.0 if geometry is None else float(geometry.values.shape[1]),
+        "GEOM_Y0": 0.0 if geometry is None else geometry.y0,
+        "GEOM_GRID": 0.0 if geometry is None else geometry.grid,
+        "GEOM_OFF": float(N_PARAM + n_track),
+        "FLANGE_L": flange_l,
+        "FLANGE_R": flange_r,
     }
     for name, value in derived.items():
         p[P[name]] = value
@@ -122,7 +142,9 @@ def pack(config: Config) -> np.ndarray:
     p[P.SHAPE_0:P.SHAPE_0 + SHAPE_SIZE] = coef
     set_axle_load(p, p[P.W_EXT])
     if table is not None:
-        p[N_PARAM:] = table.packed()
+        p[N_PARAM:N_PARAM + n_track] = table.packed()
+    if geometry is not None:
+        p[N_PARAM + n_track:] = geometry.packed()
     unset = [P(i).name for i in np.flatnonzero(np.isnan(p[:N_PARAM]))]
     if unset:
         raise ParameterError(f"packed parameter slots left unset: {', '.join(unset)}")

@@ -5,16 +5,20 @@ and the EN 15302 Annex E reference combinations (docs/PROFILES.md).
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
+from scipy.interpolate import PchipInterpolator
 
 from . import profiles
 from .conicity import Conicity, DeltaR, conicity
 from .geometry import ContactTable, GeometryInput, table
+from .layout import N_GEOM, Geom
 from .params import Config, ParameterError
 
 TABLE_POINTS_PER_MM = 20  # rows of the contact-geometry table per mm of shift
+FLANGE_MIN_ANGLE = math.radians(45.0)  # a contact this steep is on a flange (S1002: 70 deg)
 CONICITY_AMPLITUDES = np.round(np.arange(1.0, 10.05, 0.1), 10) * 1e-3  # [m] 1-10 mm
 
 
@@ -105,3 +109,174 @@ def reference_case(name: str) -> ReferenceCase:
     except KeyError:
         raise ParameterError(f"no EN 15302 reference combination `{name}` (E1 ... E9)"
                              ) from None
+
+
+# ----- the contact geometry the dynamics read (MODEL.md 12) -----
+
+def seed_geometry(config: Config) -> bool:
+    """Whether ``config``'s profiles are the seed's: a cone (both wheels, radii r0) on
+    knife-edge rails.
+    """
+    wr = config.wheel_rail
+    return (wr.wheel_profile == "cone" and wr.wheel_profile_right in ("", "cone")
+            and wr.rail_profile == "knife_edge" and wr.wheel_radius_left in (0.0, config.
+                                                                             wheelset.r0)
+            and wr.wheel_radius_right in (0.0, config.wheelset.r0))
+
+
+def geometry_source(config: Config) -> tuple[str, str]:
+    """(where the dynamics take the contact geometry from: seed, cone_table or profiles;
+    where the flange spring takes hold: clearance or geometry).
+
+    :raises ParameterError: the seed's geometry asked for with other profiles, or a
+        model that cannot run on a table yet
+    """
+    wr = config.wheel_rail
+    source = wr.contact_geometry
+    seed = seed_geometry(config)
+    if source == "auto":
+        source = "seed" if seed else "profiles"
+    if source in ("seed", "cone_table") and not seed:
+        raise ParameterError(
+            f"contact_geometry {source}: the seed's geometry is a cone on knife-edge rails "
+            f"with radii r0, not wheel {wr.wheel_profile!r} on rail {wr.rail_profile!r}; "
+            "use contact_geometry profiles (or auto)")
+    if source != "seed" and config.options.model != "2dof":
+        raise ParameterError(
+            f"contact_geometry {source} (wheel {wr.wheel_profile!r} on rail "
+            f"{wr.rail_profile!r}): the {config.options.model} model does not run on "
+            "contact-geometry tables yet, only the 2dof (MODEL.md 12); use model 2dof, or "
+            "the seed's cone on knife_edge")
+    flange = wr.flange_model
+    if flange == "auto":
+        flange = "clearance" if source != "profiles" else "geometry"
+    if flange == "geometry" and source != "profiles":
+        raise ParameterError(f"flange_model geometry needs a profiles table; contact_geometry "
+                             f"{source} is the seed's flangeless cone (use clearance)")
+    return source, flange
+
+
+@dataclass(frozen=True)
+class KernelGeometry:
+    """The contact-geometry table as the kernels read it: on shifts y0 + k grid (k < n),
+    each column of ``layout.Geom`` as values and slopes d/dy (cubic Hermite between), and
+    the flange points (+-inf: none).
+    """
+
+    y0: float  # [m]
+    grid: float  # [m]
+    values: np.ndarray  # (N_GEOM, n)
+    slopes: np.ndarray  # (N_GEOM, n)
+    flange: tuple[float, float] = (math.inf, -math.inf)  # flange points, left and right [m]
+
+    def packed(self) -> np.ndarray:
+        """Node by node, the N_GEOM values, then the N_GEOM slopes (``layout.P.GEOM_OFF``;
+        ``equations.geometry_at`` reads them so).
+        """
+        return np.concatenate([self.values, self.slopes]).T.ravel()
+
+
+def _shifts(config: Config) -> np.ndarray:
+    half = config.wheel_rail.lateral_shift_max
+    count = int(2 * round(half * 1000 * TABLE_POINTS_PER_MM / 2)) + 1
+    return np.linspace(-half, half, count)
+
+
+def cone_table(config: Config) -> KernelGeometry:
+    """The seed's cone geometry (contact fixed at +-a: r = r0 +- lam y, the roll of seed
+    Eq. 22, contact angle delta0 = atan(lam), no unshared spin) as a table, values and
+    slopes exact: the 2dof on it equals the seed's formulas to rounding (test).
+    """
+    ws = config.wheelset
+    y = _shifts(config)
+    lam, a, r0 = ws.lam, ws.a, ws.r0
+    kphi = lam / (a - lam * r0)  # seed Eq. 22, as system.pack's KPHI
+    delta0 = math.atan(lam)
+    tan_d0 = math.sin(delta0) / math.cos(delta0)  # as the kernel forms it
+    ones, zeros = np.ones_like(y), np.zeros_like(y)
+    values = np.zeros((N_GEOM, len(y)))
+    slopes = np.zeros((N_GEOM, len(y)))
+    for col, value, slope in ((Geom.RL, lam * y, lam * ones), (Geom.RR, -lam * y, -lam * ones),
+                              (Geom.AL, a * ones, zeros), (Geom.AR, a * ones, zeros),
+                              (Geom.TM, tan_d0 * ones, zeros), (Geom.G, kphi * y, kphi * ones),
+                              (Geom.PHI, kphi * y, kphi * ones),
+                              (Geom.C, (r0 + a * lam) * ones, zeros),
+                              (Geom.SD, zeros, zeros)):
+        values[col], slopes[col] = value, slope
+    return KernelGeometry(float(y[0]), float(y[1] - y[0]), values, slopes)
+
+
+def _profile_columns(config: Config) -> KernelGeometry:
+    """The columns of ``layout.Geom`` from the contact-geometry table of the profiles."""
+    r0 = config.wheelset.r0
+    contacts = contact_table(config)
+    y = _shifts(config)
+    on_grid = {float(p.shift): p for p in contacts.points}
+    rows = [on_grid[float(v)] for v in y]  # the grid rows (a jump adds rows between them)
+    # the flange points: where each wheel's contact angle is steepest (jump rows included).
+    # Beyond them the rigid kinematics lift the wheel up its flange, which a model with
+    # fixed vertical loads cannot carry: the columns hold the flange point's values there
+    # and the flange spring k_r takes hold (MODEL.md 12)
+    left = max((p for p in contacts.points if p.shift > 0.0), key=lambda p: p.angle[0])
+    right = max((p for p in contacts.points if p.shift < 0.0), key=lambda p: p.angle[1])
+    flange = (float(left.shift) if left.angle[0] >= FLANGE_MIN_ANGLE else math.inf,
+              float(right.shift) if right.angle[1] >= FLANGE_MIN_ANGLE else -math.inf)
+    rows = [left if v > flange[0] else right if v < flange[1] else row
+            for v, row in zip(y, rows)]
+    roll = np.array([p.roll for p in rows])
+    radius = np.array([p.radius for p in rows])
+    angle = np.array([p.angle for p in rows])
+    rail_y = np.array([p.rail_y for p in rows])
+    t_l, t_r = np.tan(angle[:, 0] + roll), np.tan(angle[:, 1] - roll)
+    at = np.clip(y, *flange[::-1])  # the shift each row was solved at
+    lever_l, lever_r = rail_y[:, 0] - at, rail_y[:, 1] + at
+    values = np.zeros((N_GEOM, len(y)))
+    values[Geom.RL] = radius[:, 0] - r0
+    values[Geom.RR] = radius[:, 1] - r0
+    values[Geom.AL] = lever_l
+    values[Geom.AR] = lever_r
+    values[Geom.TM] = 0.5 * (t_l + t_r)
+    values[Geom.G] = 0.5 * (t_l - t_r)
+    values[Geom.PHI] = roll
+    values[Geom.C] = (0.5 * (radius[:, 0] + radius[:, 1]) + 0.25 * (lever_l + lever_r)
+                      * (np.tan(angle[:, 0]) + np.tan(angle[:, 1])))
+    values[Geom.SD] = (np.sin(angle[:, 1]) - np.sin(angle[:, 0])) / (2.0 * r0)
+    # slopes of a monotone cubic (PCHIP): no overshoot where the contact point jumps
+    slopes = np.array([PchipInterpolator(y, v).derivative()(y) for v in values])
+    return KernelGeometry(float(y[0]), float(y[1] - y[0]), values, slopes, flange)
+
+
+_TABLES: dict = {}  # (wheel_rail section, r0, a, lam) -> KernelGeometry, per process
+_TABLES_KEPT = 32
+
+
+def kernel_geometry(config: Config) -> KernelGeometry | None:
+    """The contact-geometry table of ``config`` as the kernels read it, or None for the
+    seed's formulas (``geometry_source``). A profiles table is computed once per geometry
+    in a process (about a second for the default +-12 mm at 20 shifts per mm).
+    """
+    source, _ = geometry_source(config)
+    if source == "seed":
+        return None
+    if source == "cone_table":
+        return cone_table(config)
+    ws = config.wheelset
+    key = (config.wheel_rail, ws.r0, ws.a, ws.lam)  # all that geometry_input reads
+    if key not in _TABLES:
+        if len(_TABLES) >= _TABLES_KEPT:
+            _TABLES.pop(next(iter(_TABLES)))
+        _TABLES[key] = _profile_columns(config)
+    return _TABLES[key]
+
+
+def flange_clearance(config: Config) -> float:
+    """The lateral shift at which the flange takes hold [m]: the seed's delta, or with
+    ``flange_model`` geometry the nearer of the profiles' flange points (MODEL.md 12).
+    What the analyses call flange contact (max |y| beyond it).
+    """
+    _, flange = geometry_source(config)
+    if flange == "geometry":
+        points = kernel_geometry(config).flange
+        if math.isfinite(points[0] - points[1]):
+            return min(points[0], -points[1])
+    return config.wheelset.delta

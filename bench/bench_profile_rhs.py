@@ -1,0 +1,60 @@
+"""Benchmark of the 2dof right-hand side on a contact-geometry table against the seed's
+cone formulas (issue 21: aim at most 1.5x), same run.
+
+Each case steps 20 s of simulated time at 30 m/s from a 5 mm disturbance with RK4 at the
+configured 0.5 ms step (Stepper, the node's path), ``--repeat`` runs interleaved after a
+warm-up: the seed's cone (formulas), the same cone tabulated (cone_table: the same
+trajectory through the table path) and S1002 on 60E1 at 1:40 (profiles). Prints the median
+ns per evaluation and the ratios to the formulas. Run: ``source .ci/env && python
+bench/bench_profile_rhs.py [--repeat N]``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import time
+
+from hunting_ros.model import Stepper, load_config
+
+SPEED, SECONDS, Y0 = 30.0, 20.0, 0.005
+CASES = {
+    "cone, formulas": {},
+    "cone, tabulated": {"contact_geometry": "cone_table"},
+    "S1002 / 60E1 1:40": {"wheel_profile": "s1002", "rail_profile": "60e1"},
+}
+
+
+def per_evaluation(contact: str, changes: dict) -> float:
+    """Seconds per right-hand-side evaluation of one 20 s run."""
+    stepper = Stepper(load_config(model="2dof", contact=contact, speed=SPEED,
+                                  initial_lateral_displacement=Y0, **changes))
+    steps = int(round(SECONDS / stepper.dt))
+    start = time.perf_counter()
+    for _ in range(100):
+        stepper.advance(steps // 100)
+    wall = time.perf_counter() - start
+    return wall / (4 * stepper.substeps + 100)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeat", type=int, default=7, help="runs per case (median)")
+    args = parser.parse_args()
+    for contact in ("scc", "dcc"):
+        for changes in CASES.values():  # warm-up: compile, tables
+            per_evaluation(contact, changes)
+        times = {name: [] for name in CASES}
+        for _ in range(args.repeat):
+            for name, changes in CASES.items():
+                times[name].append(per_evaluation(contact, changes))
+        base = statistics.median(times["cone, formulas"])
+        print(f"2dof {contact} (median of {args.repeat}, {SECONDS:g} s at {SPEED:g} m/s "
+              f"from {1000 * Y0:g} mm):")
+        for name in CASES:
+            ns = statistics.median(times[name])
+            print(f"  {name:20} {1e9 * ns:8.1f} ns per evaluation  {ns / base:5.2f}x")
+
+
+if __name__ == "__main__":
+    main()
