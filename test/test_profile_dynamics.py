@@ -139,3 +139,32 @@ def test_leaving_the_table_holds_the_run():
     health = Stepper(config).snapshot().health
     assert not health.valid and "lateral_shift_max" in health.reason \
         and "3.00 mm" in health.reason
+
+
+def test_equivalent_cones_beside_the_profile_model(tmp_path, capsys):
+    """`critical-speed --equivalent-cone`: for the seed's cone all three are the seed's
+    (tan gamma_e = lam); for S1002/60E1 the cone of tan gamma_e(3 mm) = 0.181 hunts well
+    below the profile model and the JSON reads back; a bad amplitude exits 2 naming it.
+    """
+    import json
+
+    from hunting_ros.analysis.critical_speed import equivalent_cones
+    from hunting_ros.analysis.results import EquivalentCones
+    from hunting_ros.cli import main
+
+    seed = load_config(model="2dof", contact="scc", **PERFECT)
+    cones = equivalent_cones(seed)
+    assert cones.conicity == pytest.approx(seed.wheelset.lam, abs=1e-6)
+    assert cones.centre_conicity == seed.wheelset.lam
+    for other in (cones.cone, cones.centre_cone):
+        assert other.speed == pytest.approx(cones.profiles.speed, rel=1e-4)
+    out = tmp_path / "cones.json"
+    assert main(["critical-speed", "--model", "2dof", "--contact", "scc", "--set",
+                 "wheel_profile=s1002", "--set", "rail_profile=60e1", "--equivalent-cone",
+                 "--json", str(out)]) == 0
+    got = EquivalentCones.from_json(json.loads(out.read_text()))
+    assert got.conicity == pytest.approx(0.181, abs=0.002)
+    assert got.cone.speed < got.profiles.speed - 3.0
+    assert "cone of tan gamma_e(3 mm)" in capsys.readouterr().out
+    assert main(["critical-speed", "--equivalent-cone", "12"]) == 2
+    assert "--equivalent-cone 12" in capsys.readouterr().err

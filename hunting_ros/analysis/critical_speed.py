@@ -10,7 +10,8 @@ from __future__ import annotations
 
 from ..model.linear import centre_coefficients, hopf_speed
 from ..model.params import Config
-from .results import CriticalSpeed
+from ..model.wheel_rail import centre_conicity, equivalent_conicity
+from .results import CriticalSpeed, EquivalentCones
 
 
 def linear_critical_speed(config: Config, axle_load: float | None = None,
@@ -39,3 +40,28 @@ def critical_speed_table(config: Config, models=("2dof", "3dof"), contacts=("scc
             case = config.replace(model=model, contact=contact)
             rows.extend(linear_critical_speed(case, load) for load in loads)
     return rows
+
+
+def as_cone(config: Config, lam: float) -> Config:
+    """``config`` with the seed's cone of conicity ``lam`` on knife-edge rails in place of
+    its profiles (every other parameter kept).
+    """
+    return config.replace(wheel_profile="cone", wheel_profile_right="",
+                          rail_profile="knife_edge", wheel_radius_left=0.0,
+                          wheel_radius_right=0.0, lam=float(lam), contact_geometry="auto",
+                          flange_model="auto")
+
+
+def equivalent_cones(config: Config, amplitude: float = 0.003,
+                     axle_load: float | None = None) -> EquivalentCones:
+    """The linear critical speed of ``config``'s profile model beside that of the cone of
+    tan gamma_e at ``amplitude`` (EN 15302 Annex B) and of the cone of the table's
+    small-amplitude conicity (the slope of Delta r / 2 at the centre).
+
+    :raises ParameterError: the profiles cannot be used (``wheel_rail.geometry_source``)
+    """
+    centre = centre_conicity(config)
+    lam = equivalent_conicity(config).at(amplitude)
+    return EquivalentCones(linear_critical_speed(config, axle_load), float(amplitude),
+                           lam, linear_critical_speed(as_cone(config, lam), axle_load),
+                           centre, linear_critical_speed(as_cone(config, centre), axle_load))

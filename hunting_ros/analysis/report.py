@@ -17,7 +17,14 @@ from collections.abc import Iterable, Sequence
 import numpy as np
 
 from ..model.records import rounded
-from .results import CaseResult, ContinuationCase, CriticalSpeed, RampAnalysis, StabilityMap
+from .results import (
+    CaseResult,
+    ContinuationCase,
+    CriticalSpeed,
+    EquivalentCones,
+    RampAnalysis,
+    StabilityMap,
+)
 
 
 def _speed(value: float | None) -> str:
@@ -49,6 +56,17 @@ def critical_speed_line(r: CriticalSpeed) -> str:
         return f"{head} no linear critical speed ({r.message})"
     return (f"{head} linear critical speed {r.speed:.2f} m/s ({r.speed * 3.6:.1f} km/h), "
             f"hunting frequency {r.frequency:.3f} Hz")
+
+
+def equivalent_cones_lines(r: EquivalentCones) -> str:
+    """The profile model's line, then the two cones' (``--equivalent-cone``)."""
+    def speed(c: CriticalSpeed) -> str:
+        return "stable" if c.speed is None else f"{c.speed:.2f} m/s"
+    return "\n".join([
+        f"profiles:  {critical_speed_line(r.profiles)}",
+        f"cone of tan gamma_e({1000 * r.amplitude:g} mm) = {r.conicity:.4f}: "
+        f"{speed(r.cone)}",
+        f"cone of the centre slope {r.centre_conicity:.4f}: {speed(r.centre_cone)}"])
 
 
 def critical_speed_markdown(rows: Sequence[CriticalSpeed]) -> str:

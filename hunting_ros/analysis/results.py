@@ -58,6 +58,22 @@ class CriticalSpeed(Record):
 
 
 @dataclass(frozen=True)
+class EquivalentCones(Record):
+    """A profile model's linear critical speed beside the cones that stand for it
+    (``hunting critical-speed --equivalent-cone``, MODEL.md 12): the cone of the profiles'
+    equivalent conicity at an amplitude (EN 15302), and the cone of the table's slope of
+    Delta r / 2 at the centre (its small-amplitude conicity).
+    """
+
+    profiles: CriticalSpeed = key("profiles", item=CriticalSpeed)
+    amplitude: float = key("amplitude_m")  # [m]
+    conicity: float = key("equivalent_conicity", digits=6)  # tan gamma_e at the amplitude
+    cone: CriticalSpeed = key("equivalent_cone", item=CriticalSpeed)
+    centre_conicity: float = key("centre_conicity", digits=6)  # d(Delta r / 2)/dy at 0
+    centre_cone: CriticalSpeed = key("centre_cone", item=CriticalSpeed)
+
+
+@dataclass(frozen=True)
 class SweepPoint(Record):
     """One simulated point of a brute-force sweep and its steady state.
 

@@ -280,3 +280,14 @@ def flange_clearance(config: Config) -> float:
         if math.isfinite(points[0] - points[1]):
             return min(points[0], -points[1])
     return config.wheelset.delta
+
+
+def centre_conicity(config: Config) -> float:
+    """The small-amplitude conicity the dynamics see: the slope of Delta r / 2 at the
+    centre of the kernel table (lam for the seed's cone formulas).
+    """
+    table = kernel_geometry(config)
+    if table is None:
+        return config.wheelset.lam
+    k = table.values.shape[1] // 2
+    return 0.5 * float(table.slopes[Geom.RL][k] - table.slopes[Geom.RR][k])
