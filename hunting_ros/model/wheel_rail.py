@@ -17,7 +17,7 @@ from .geometry import ContactTable, GeometryInput, table
 from .layout import N_GEOM, Geom
 from .params import Config, ParameterError
 
-TABLE_POINTS_PER_MM = 20  # rows of the contact-geometry table per mm of shift
+TABLE_ROWS_PER_MM = 10  # rows of the contact-geometry table per mm of shift (0.1 mm apart)
 FLANGE_MIN_ANGLE = math.radians(45.0)  # a contact this steep is on a flange (S1002: 70 deg)
 CONICITY_AMPLITUDES = np.round(np.arange(1.0, 10.05, 0.1), 10) * 1e-3  # [m] 1-10 mm
 
@@ -41,10 +41,15 @@ def geometry_input(config: Config) -> GeometryInput:
                          knife_half_distance=ws.a)
 
 
+def _row_count(half: float) -> int:
+    """Rows over +-``half`` [m]: TABLE_ROWS_PER_MM, odd (a row at the centre)."""
+    return 2 * int(round(half * 1000 * TABLE_ROWS_PER_MM)) + 1
+
+
 def contact_table(config: Config, points: int | None = None) -> ContactTable:
     """The contact-geometry table of ``config`` over +- ``lateral_shift_max``."""
     half = config.wheel_rail.lateral_shift_max
-    count = points or int(2 * round(half * 1000 * TABLE_POINTS_PER_MM / 2)) + 1
+    count = points or _row_count(half)
     return table(geometry_input(config), half, count)
 
 
@@ -178,8 +183,7 @@ class KernelGeometry:
 
 def _shifts(config: Config) -> np.ndarray:
     half = config.wheel_rail.lateral_shift_max
-    count = int(2 * round(half * 1000 * TABLE_POINTS_PER_MM / 2)) + 1
-    return np.linspace(-half, half, count)
+    return np.linspace(-half, half, _row_count(half))
 
 
 def cone_table(config: Config) -> KernelGeometry:
@@ -253,7 +257,7 @@ _TABLES_KEPT = 32
 def kernel_geometry(config: Config) -> KernelGeometry | None:
     """The contact-geometry table of ``config`` as the kernels read it, or None for the
     seed's formulas (``geometry_source``). A profiles table is computed once per geometry
-    in a process (about a second for the default +-12 mm at 20 shifts per mm).
+    in a process (2.4 s for S1002/60E1 on the default +-12 mm, 241 shifts).
     """
     source, _ = geometry_source(config)
     if source == "seed":
