@@ -209,18 +209,15 @@ def equations_2dof(s, p, out, dcc, want_out):
         tm = p[P.SIN_DELTA0] / p[P.COS_DELTA0]
         g = phi = kphi * y_r
         c, sd, dphi, ddphi = r0 + a * lam, 0.0, kphi, 0.0
+    # One set of formulas for both: with the seed's values above each is section 5's
+    # expression to the bit (xi_xr = xi_x, F_xR = -F_x, -(a F_x - a F_xR) = -2 a F_x), but
+    # the normal loads' lateral part, whose product the seed groups otherwise.
     # lateral creepage, seed Eq. 27 linearised; roll rate from seed Eq. 22 when switched on
-    if table:
-        roll_gain = 1.0 + p[P.SW_ROLL] * c * dphi
-    else:
-        roll_gain = 1.0 + p[P.SW_ROLL] * (r0 + a * lam) * kphi
+    roll_gain = 1.0 + p[P.SW_ROLL] * c * dphi
     xi_y = roll_gain * vy_r / speed - yaw_r
-    if table:  # per wheel; the seed's right wheel is the left one mirrored
-        xi_x = al * vyaw_r / speed + rl / r0
-        xi_xr = ar * vyaw_r / speed - rr / r0
-    else:
-        xi_x = a * vyaw_r / speed + lam * y_r / r0  # minus seed Eq. 26 left, Eq. 29 right
-        xi_xr = xi_x
+    # per wheel (minus seed Eq. 26 left, Eq. 29 right); the seed's right is the left mirrored
+    xi_x = al * vyaw_r / speed + rl / r0
+    xi_xr = ar * vyaw_r / speed - rr / r0
     xi_sp = vyaw_r / speed + sd  # seed Eqs. 28, 31; the conicity parts the wheels share cancel
     fy = -f11 * xi_y - spin * f12 * xi_sp  # seed Eq. 24, per wheel
     mz = spin * (f12 * xi_y - f22 * xi_sp)  # seed Eq. 25, per wheel
@@ -234,14 +231,12 @@ def equations_2dof(s, p, out, dcc, want_out):
         fxr *= k
         fy *= k
         mz *= k
-    if table:  # the spring beyond the flange points (or +-delta): MODEL.md 12
-        flange = 0.0
-        if y_r > p[P.FLANGE_L]:
-            flange = p[P.KR] * (y_r - p[P.FLANGE_L])
-        elif y_r < p[P.FLANGE_R]:
-            flange = p[P.KR] * (y_r - p[P.FLANGE_R])
-    else:
-        flange = flange_force(y_r, p[P.DELTA], p[P.KR])
+    # seed Eq. 19: the spring beyond FLANGE_L / FLANGE_R (+-delta, or the flange points)
+    flange = 0.0
+    if y_r > p[P.FLANGE_L]:
+        flange = p[P.KR] * (y_r - p[P.FLANGE_L])
+    elif y_r < p[P.FLANGE_R]:
+        flange = p[P.KR] * (y_r - p[P.FLANGE_R])
     susp_y = -2.0 * (p[P.KY] * y + p[P.CY] * vy)  # seed Eq. 17
     # lateral parts of N_L, N_R (seed Eqs. 5-6); on a table the wheels' vertical loads
     # weight / 2 each times the contact slopes, the flange's among them (MODEL.md 12)
@@ -251,16 +246,10 @@ def equations_2dof(s, p, out, dcc, want_out):
         grav_y = -p[P.SW_GRAV] * weight * kphi * y_r
     ay = (2.0 * fy + susp_y + grav_y - flange) / m  # seed Eq. 12
     damper = damper_force(b * vyaw, p[P.C1], p[P.C2], p[P.C3], p[P.C4])  # V_psi = b psi_dot
-    if table:
-        gyro = -p[P.SW_GYRO] * p[P.IY] * (speed / r0) * dphi * vy_r
-        myaw = (-(al * fx - ar * fxr) + 2.0 * mz + gyro
-                - 2.0 * p[P.KPSI] * b * b * yaw  # seed Eq. 18
-                - 2.0 * b * damper)
-    else:
-        gyro = -p[P.SW_GYRO] * p[P.IY] * (speed / r0) * kphi * vy_r
-        myaw = (-2.0 * a * fx + 2.0 * mz + gyro
-                - 2.0 * p[P.KPSI] * b * b * yaw  # seed Eq. 18
-                - 2.0 * b * damper)
+    gyro = -p[P.SW_GYRO] * p[P.IY] * (speed / r0) * dphi * vy_r
+    myaw = (-(al * fx - ar * fxr) + 2.0 * mz + gyro
+            - 2.0 * p[P.KPSI] * b * b * yaw  # seed Eq. 18
+            - 2.0 * b * damper)
     # the derivative in State order: x, y, psi, theta, their rates, distance
     ds = (0.0, vy, vyaw, 0.0, 0.0, ay, myaw / p[P.IZ], 0.0, speed)  # seed Eq. 16, phi = 0
     if want_out:
