@@ -26,13 +26,12 @@ RAIL_LENGTH = 12.0  # [m] drawn track length
 SLEEPER_SPACING = 0.6  # [m]
 LOAD_SCALE = 5e-6  # [m/N] normal-load arrows: 1 m per 200 kN
 
-GREY = ColorRGBA(r=0.6, g=0.6, b=0.65, a=1.0)
-BROWN = ColorRGBA(r=0.45, g=0.3, b=0.2, a=1.0)
-STEEL = ColorRGBA(r=0.3, g=0.35, b=0.4, a=1.0)
-RED = ColorRGBA(r=0.9, g=0.1, b=0.1, a=1.0)
-GREEN = ColorRGBA(r=0.1, g=0.7, b=0.2, a=1.0)
-ORANGE = ColorRGBA(r=1.0, g=0.55, b=0.0, a=1.0)
-WHITE = ColorRGBA(r=1.0, g=1.0, b=1.0, a=1.0)
+# the colours of the drawing, (r, g, b): the markers' and the live scene's (scene.py)
+PALETTE = {"grey": (0.6, 0.6, 0.65), "brown": (0.45, 0.3, 0.2), "steel": (0.3, 0.35, 0.4),
+           "red": (0.9, 0.1, 0.1), "green": (0.1, 0.7, 0.2), "orange": (1.0, 0.55, 0.0),
+           "white": (1.0, 1.0, 1.0)}
+GREY, BROWN, STEEL, RED, GREEN, ORANGE, WHITE = (
+    ColorRGBA(r=r, g=g, b=b, a=1.0) for r, g, b in PALETTE.values())
 
 
 def turn_quaternion(yaw: float, roll: float, axle: bool) -> tuple[float, float, float, float]:

@@ -33,16 +33,19 @@ from foxglove.schemas import (
 )
 
 from ..model.outputs import Snapshot
-from .markers import LOAD_SCALE, RAIL_LENGTH, SLEEPER_SPACING, drawn, label, turn_quaternion
+from .markers import (
+    LOAD_SCALE,
+    PALETTE,
+    RAIL_LENGTH,
+    SLEEPER_SPACING,
+    drawn,
+    label,
+    turn_quaternion,
+)
 
 TRACK, WHEELSET = "track", "wheelset"
-GREY = Color(r=0.6, g=0.6, b=0.65, a=1.0)
-BROWN = Color(r=0.45, g=0.3, b=0.2, a=1.0)
-STEEL = Color(r=0.3, g=0.35, b=0.4, a=1.0)
-RED = Color(r=0.9, g=0.1, b=0.1, a=1.0)
-ORANGE = Color(r=1.0, g=0.55, b=0.0, a=1.0)
-GREEN = Color(r=0.1, g=0.7, b=0.2, a=1.0)
-WHITE = Color(r=1.0, g=1.0, b=1.0, a=1.0)
+GREY, BROWN, STEEL, RED, GREEN, ORANGE, WHITE = (
+    Color(r=r, g=g, b=b, a=1.0) for r, g, b in PALETTE.values())  # the markers' colours
 IDENTITY = Quaternion(x=0.0, y=0.0, z=0.0, w=1.0)
 # Rx(-90 deg): a cylinder's axis (z) onto the axle's (y); Ry(+90 deg): an arrow's (x) down
 AXLE_TURN = Quaternion(x=-math.sin(math.pi / 4), y=0.0, z=0.0, w=math.cos(math.pi / 4))
