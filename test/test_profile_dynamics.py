@@ -1,7 +1,8 @@
-"""The 2dof on contact-geometry tables (issue 21, MODEL.md 12): the seed's cone through the
-table path equals the seed's formulas; the moving contact point of a cone on knife-edge
-rails and what it changes; the linearisation sees the table's slopes; S1002 on 60E1 hunts
-below its linear critical speed (a subcritical Hopf point); clear errors.
+"""The 2dof and 3dof on contact-geometry tables (issue 21, MODEL.md 12): the seed's cone
+through the table path equals the seed's formulas; the 3dof's statics on profiles; the
+moving contact point of a cone on knife-edge rails and what it changes; the linearisation
+sees the table's slopes; S1002 on 60E1 hunts below its linear critical speed (a
+subcritical Hopf point); clear errors.
 """
 
 import math
@@ -10,7 +11,7 @@ import numpy as np
 import pytest
 
 from hunting_ros.model import Stepper, load_config, wheel_rail
-from hunting_ros.model.integrate import trace
+from hunting_ros.model.integrate import simulate, trace
 from hunting_ros.model.kernels import deriv
 from hunting_ros.model.layout import N_OUT, N_STATE, Out, State
 from hunting_ros.model.linear import hopf_speed
@@ -18,6 +19,12 @@ from hunting_ros.model.params import ParameterError
 from hunting_ros.model.system import pack
 
 PERFECT = {"track_irregularity": "none"}
+
+
+def _start(config, y0):
+    state = np.zeros(N_STATE)
+    state[State.Y] = y0
+    return state
 
 
 def _outputs(config, states):
@@ -30,47 +37,60 @@ def _outputs(config, states):
     return np.array(rows)
 
 
+@pytest.mark.parametrize("model", ["2dof", "3dof"])
 @pytest.mark.parametrize("contact", ["scc", "dcc"])
-def test_the_seeds_cone_through_the_table_equals_the_seeds_formulas(contact):
-    """3 s at 55 m/s from 10 mm (flange contact): y, psi and their rates, and every
-    derivative and output along the way, within 1e-12 of each column's largest value; the
-    roll acceleration within 1e-10 (its d2 phi/dy2 v_y^2 part is zero for a cone, and on a
-    table the rounding of the tabulated roll divided by the grid squared: 6e-12 measured).
+def test_the_seeds_cone_through_the_table_equals_the_seeds_formulas(model, contact):
+    """3 s at 55 m/s from 10 mm (flange contact): the states along the way within 1e-12
+    of each one's largest value (theta_dot of the spin rate it perturbs: 1.1e-12 of its
+    own largest, 3e-17 of V / r0), every derivative and output within 1e-12 (x_dd and
+    theta_dd of the longitudinal creep forces whose small sums they are: 3e-11 of their
+    own largest); the 2dof's contact fixed at +-a, the 3dof's on the rail with the lift of
+    seed Eq. 21. The roll and lift accelerations within 1e-10 (their d2/dy2 v_y^2 parts
+    are exact for a cone, and on a table the rounding of the tabulated roll and lift over
+    the grid squared: 6e-12 measured).
     """
-    seed = load_config(model="2dof", contact=contact, speed=55.0, **PERFECT)
+    seed = load_config(model=model, contact=contact, speed=55.0, **PERFECT)
     table = seed.replace(contact_geometry="cone_table")
-    a = trace(seed, 3.0, 0.005, y0=0.010)
-    b = trace(table, 3.0, 0.005, y0=0.010)
-    assert a.success and b.success and np.abs(a.y).max() > seed.wheelset.delta
-    for name in ("y", "yaw", "vy", "vyaw"):
-        x, z = getattr(a, name), getattr(b, name)
-        assert np.abs(x - z).max() <= 1e-12 * np.abs(x).max(), name
-    states = np.zeros((len(a.y), N_STATE))
-    states[:, State.Y], states[:, State.YAW] = a.y, a.yaw
-    states[:, State.VY], states[:, State.VYAW] = a.vy, a.vyaw
-    got, want = _outputs(table, states), _outputs(seed, states)
+    a = simulate(seed, 3.0, _start(seed, 0.010), sample_every=10)
+    b = simulate(table, 3.0, _start(table, 0.010), sample_every=10)
+    assert a.success and b.success
+    assert np.abs(a.states[:, State.Y]).max() > seed.wheelset.delta
+    scale = np.maximum(np.abs(a.states).max(axis=0), 1e-300)
+    scale[State.VSPIN] += 55.0 / seed.wheelset.r0  # theta_dot: against the spin rate
+    assert (np.abs(a.states - b.states) / scale).max() <= 1e-12
+    got, want = _outputs(table, a.states), _outputs(seed, a.states)
     scale = np.maximum(np.abs(want).max(axis=0), 1e-300)
+    if model == "3dof":  # x_dd and theta_dd: small sums of the opposite F_x of the wheels
+        creep = np.abs(want[:, N_STATE + Out.FX_L]).max()
+        scale[State.VX] = max(scale[State.VX], creep / seed.wheelset.m)
+        scale[State.VSPIN] = max(scale[State.VSPIN], creep * seed.wheelset.r0
+                                 / seed.wheelset.Iy)
     worst = np.abs(got - want).max(axis=0) / scale
-    aroll = N_STATE + Out.AROLL
-    assert worst[aroll] <= 1e-10
-    worst[aroll] = 0.0
+    for second in (N_STATE + Out.AROLL, N_STATE + Out.AZ):
+        assert worst[second] <= 1e-10
+        worst[second] = 0.0
     assert worst.max() <= 1e-12, int(np.argmax(worst))
 
 
-def test_linear_critical_speed_on_the_table_path():
-    """The seed's cone tabulated has the formulas' linear critical speed (1e-9)."""
-    seed = load_config(model="2dof", contact="scc", **PERFECT)
+@pytest.mark.parametrize("model", ["2dof", "3dof"])
+def test_linear_critical_speed_on_the_table_path(model):
+    """The seed's cone tabulated has the formulas' linear critical speed (2dof 1.5e-12,
+    3dof 1.1e-9 measured: its equilibrium is solved for, MODEL.md 4.5).
+    """
+    seed = load_config(model=model, contact="scc", **PERFECT)
     assert hopf_speed(seed.replace(contact_geometry="cone_table")).speed == pytest.approx(
-        hopf_speed(seed).speed, rel=1e-9)
+        hopf_speed(seed).speed, rel=1e-8)
 
 
-def test_the_moving_contact_point_of_a_cone_on_knife_edges(monkeypatch):
+@pytest.mark.parametrize("model", ["2dof", "3dof"])
+def test_the_moving_contact_point_of_a_cone_on_knife_edges(monkeypatch, model):
     """The cone on knife-edge rails through the contact-geometry solver (contact point
     moving across the tread, lever a -+ y, Delta r and roll of the exact kinematics) hunts
-    about 1.2 m/s earlier than the seed's fixed contact (measured 1.15 m/s); its linear
-    critical speed is that of a table holding only its slopes at the centre (1e-6).
+    about 1.2 m/s earlier than the seed's formulas (measured 2dof 1.15 m/s against the
+    fixed contact, 3dof 1.17 against seed Eqs. 21-22's); its linear critical speed is that
+    of a table holding only its slopes at the centre (1e-6).
     """
-    seed = load_config(model="2dof", contact="scc", **PERFECT)
+    seed = load_config(model=model, contact="scc", **PERFECT)
     moving = seed.replace(contact_geometry="profiles")
     v_fixed, v_moving = hopf_speed(seed).speed, hopf_speed(moving).speed
     assert 0.8 < v_fixed - v_moving < 1.6, (v_fixed, v_moving)
@@ -88,14 +108,16 @@ def test_the_moving_contact_point_of_a_cone_on_knife_edges(monkeypatch):
     assert hopf_speed(moving).speed == pytest.approx(v_moving, rel=1e-6)
 
 
-def test_s1002_on_60e1_hunts_below_its_linear_critical_speed():
-    """S1002 on 60E1 1:40 (2dof scc): at 0.9 of the linear critical speed a small
-    disturbance dies out and a large one settles into hunting on the flanges (a
-    subcritical Hopf point: the contact point jumps at 0.22 mm, the equivalent conicity
-    rises with the amplitude); the flange spring takes hold at the profiles' flange points
-    (+-6.2 mm), which the run reaches and is held at.
+@pytest.mark.parametrize("model", ["2dof", "3dof"])
+def test_s1002_on_60e1_hunts_below_its_linear_critical_speed(model):
+    """S1002 on 60E1 1:40 (scc): at 0.9 of the linear critical speed a small disturbance
+    dies out and a large one settles into hunting on the flanges (a subcritical Hopf
+    point: the contact point jumps at 0.22 mm, the equivalent conicity rises with the
+    amplitude); the flange spring takes hold at the profiles' flange points (+-6.2 mm),
+    which the run reaches and is held at. Measured: linear critical speeds 2dof 33.02,
+    3dof 33.31 m/s; amplitudes 6.25 and 6.22 mm.
     """
-    config = load_config(model="2dof", contact="scc", wheel_profile="s1002",
+    config = load_config(model=model, contact="scc", wheel_profile="s1002",
                          rail_profile="60e1", **PERFECT)
     v_lin = hopf_speed(config).speed
     assert 25.0 < v_lin < 45.0, v_lin
@@ -115,11 +137,35 @@ def test_s1002_on_60e1_hunts_below_its_linear_critical_speed():
     assert seen and stepper.snapshot().health.valid
 
 
+@pytest.mark.parametrize("contact", ["scc", "dcc"])
+def test_the_3dof_on_profiles_carries_its_weight_centred(contact):
+    """S1002 on 60E1, centred at rest (3dof): the rails carry the weight m g + W, half on
+    each wheel (Q), with no net lateral force; without spin creep (SCC, f12 = f22 = 0:
+    no creep force at the centre) each normal load is its wheel's half over the cosine of
+    its contact angle (the statics of two inclined contacts, the angle the solver's, not
+    the table's columns). With spin creep the lateral creep forces carry part of Q (7e-5).
+    """
+    from hunting_ros.model.wheel_rail import contact_table
+
+    spinless = {"f12": 0.0, "f22": 0.0} if contact == "scc" else {}
+    config = load_config(model="3dof", contact=contact, wheel_profile="s1002",
+                         rail_profile="60e1", axle_load=18000.0, speed=30.0, **spinless,
+                         **PERFECT)
+    out = _outputs(config, np.zeros((1, N_STATE)))[0, N_STATE:]
+    weight = config.wheelset.m * config.wheelset.g + 18000.0
+    assert out[Out.Q_L] == pytest.approx(weight / 2, rel=1e-9)
+    assert out[Out.Q_R] == pytest.approx(weight / 2, rel=1e-9)
+    assert abs(out[Out.Y_L] + out[Out.Y_R]) < 1e-9 * weight
+    if spinless:
+        centre = next(p for p in contact_table(config).points if p.shift == 0.0)
+        for load, angle in ((out[Out.N_L], centre.angle[0]), (out[Out.N_R], centre.angle[1])):
+            assert load == pytest.approx(weight / 2 / math.cos(angle), rel=1e-9)
+
+
 def test_profile_geometry_errors():
     """Each wrong combination: one ParameterError naming what to change."""
     base = load_config(model="2dof", **PERFECT)
     cases = [
-        (dict(model="3dof", wheel_profile="s1002", rail_profile="60e1"), "2dof"),
         (dict(contact_geometry="seed", wheel_profile="s1002", rail_profile="60e1"),
          "s1002"),
         (dict(contact_geometry="cone_table", flange_model="geometry"), "flange_model"),

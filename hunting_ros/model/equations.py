@@ -23,7 +23,7 @@ import math
 from numba import njit
 
 from .contact import hertz_scale, shape_factors, shape_series
-from .forces import LINEAR, creep_saturation, damper_force, flange_force
+from .forces import LINEAR, creep_saturation, damper_force, flange_spring
 from .layout import N_GEOM, N_PARAM, N_STATE, Geom, Out, P, State
 
 # the kernels read the state in State order, from an array or a tuple (the integrator's)
@@ -129,13 +129,12 @@ def _hermite(p, i, j, h00, h10, h01, h11):
 
 
 @njit(cache=True, inline="always")
-def geometry_at(p, y):
-    """The contact geometry at the lateral shift ``y`` (relative to the track) from the
-    table at ``p[P.GEOM_OFF]`` (MODEL.md 12): the columns of ``layout.Geom`` in order, then
-    d phi/dy and d2 phi/dy2. Cubic Hermite on the table's values and slopes (node by node:
-    the N_GEOM values, then the N_GEOM slopes, so an evaluation reads two short runs);
-    beyond the table the end interval's cubic goes on (the snapshot's health check stops a
-    run that leaves it).
+def _table_interval(p, y):
+    """Where ``y`` falls in the contact-geometry table at ``p[P.GEOM_OFF]``: the indices
+    i, j of its two nodes' rows, the grid h, the position t in the interval and the cubic
+    Hermite weights of the values and slopes (node by node, the N_GEOM values then the
+    N_GEOM slopes, so an evaluation reads two short runs); beyond the table the end
+    interval's cubic goes on (the snapshot's health check stops a run that leaves it).
     """
     n = int(p[P.GEOM_N])
     h = p[P.GEOM_GRID]
@@ -148,12 +147,37 @@ def geometry_at(p, y):
     t = u - k
     t2 = t * t
     t3 = t2 * t
-    h00 = 2 * t3 - 3 * t2 + 1
-    h10 = h * (t3 - 2 * t2 + t)
-    h01 = 3 * t2 - 2 * t3
-    h11 = h * (t3 - t2)
     i = int(p[P.GEOM_OFF]) + 2 * N_GEOM * k
-    j = i + 2 * N_GEOM
+    return (i, i + 2 * N_GEOM, h, t, 2 * t3 - 3 * t2 + 1, h * (t3 - 2 * t2 + t),
+            3 * t2 - 2 * t3, h * (t3 - t2))
+
+
+@njit(cache=True, inline="always")
+def _hermite(p, i, j, h00, h10, h01, h11):
+    """A table column between its nodes: value at i, slope at i + N_GEOM, and at j."""
+    return h00 * p[i] + h10 * p[i + N_GEOM] + h01 * p[j] + h11 * p[j + N_GEOM]
+
+
+@njit(cache=True, inline="always")
+def _hermite_rates(p, i, j, h, t):
+    """The first and second derivatives d/dy of the cubic of a column between its nodes."""
+    t2 = t * t
+    f0, f1 = p[i], p[j]
+    d0, d1 = h * p[i + N_GEOM], h * p[j + N_GEOM]
+    first = ((6 * t2 - 6 * t) * f0 + (3 * t2 - 4 * t + 1) * d0 + (6 * t - 6 * t2) * f1
+             + (3 * t2 - 2 * t) * d1) / h
+    second = ((12 * t - 6) * f0 + (6 * t - 4) * d0 + (6 - 12 * t) * f1 + (6 * t - 2) * d1) \
+        / (h * h)
+    return first, second
+
+
+@njit(cache=True, inline="always")
+def geometry_at(p, y):
+    """The 2dof's contact geometry at the lateral shift ``y`` (relative to the track) from
+    the table (MODEL.md 12): the columns RL ... SD of ``layout.Geom`` in order, then
+    d phi/dy and d2 phi/dy2.
+    """
+    i, j, h, t, h00, h10, h01, h11 = _table_interval(p, y)
     rl = _hermite(p, i + Geom.RL, j + Geom.RL, h00, h10, h01, h11)
     rr = _hermite(p, i + Geom.RR, j + Geom.RR, h00, h10, h01, h11)
     al = _hermite(p, i + Geom.AL, j + Geom.AL, h00, h10, h01, h11)
@@ -163,13 +187,28 @@ def geometry_at(p, y):
     phi = _hermite(p, i + Geom.PHI, j + Geom.PHI, h00, h10, h01, h11)
     c = _hermite(p, i + Geom.C, j + Geom.C, h00, h10, h01, h11)
     sd = _hermite(p, i + Geom.SD, j + Geom.SD, h00, h10, h01, h11)
-    f0, f1 = p[i + Geom.PHI], p[j + Geom.PHI]
-    d0, d1 = h * p[i + N_GEOM + Geom.PHI], h * p[j + N_GEOM + Geom.PHI]
-    dphi = ((6 * t2 - 6 * t) * f0 + (3 * t2 - 4 * t + 1) * d0 + (6 * t - 6 * t2) * f1
-            + (3 * t2 - 2 * t) * d1) / h
-    ddphi = ((12 * t - 6) * f0 + (6 * t - 4) * d0 + (6 - 12 * t) * f1 + (6 * t - 2) * d1) \
-        / (h * h)
+    dphi, ddphi = _hermite_rates(p, i + Geom.PHI, j + Geom.PHI, h, t)
     return rl, rr, al, ar, tm, g, phi, c, sd, dphi, ddphi
+
+
+@njit(cache=True, inline="always")
+def geometry_3dof_at(p, y):
+    """The 3dof's contact geometry at the lateral shift ``y`` from the table (MODEL.md 12):
+    r_L - r0, r_R - r0, the contact points' axle coordinates e_L, e_R, tan(gamma_L),
+    tan(gamma_R), the roll and the lift with their first and second derivatives d/dy.
+    """
+    i, j, h, t, h00, h10, h01, h11 = _table_interval(p, y)
+    rl = _hermite(p, i + Geom.RL, j + Geom.RL, h00, h10, h01, h11)
+    rr = _hermite(p, i + Geom.RR, j + Geom.RR, h00, h10, h01, h11)
+    el = _hermite(p, i + Geom.EL, j + Geom.EL, h00, h10, h01, h11)
+    er = _hermite(p, i + Geom.ER, j + Geom.ER, h00, h10, h01, h11)
+    tl = _hermite(p, i + Geom.TL, j + Geom.TL, h00, h10, h01, h11)
+    tr = _hermite(p, i + Geom.TR, j + Geom.TR, h00, h10, h01, h11)
+    phi = _hermite(p, i + Geom.PHI, j + Geom.PHI, h00, h10, h01, h11)
+    z = _hermite(p, i + Geom.Z, j + Geom.Z, h00, h10, h01, h11)
+    dphi, ddphi = _hermite_rates(p, i + Geom.PHI, j + Geom.PHI, h, t)
+    dz, ddz = _hermite_rates(p, i + Geom.Z, j + Geom.Z, h, t)
+    return rl, rr, el, er, tl, tr, phi, dphi, ddphi, z, dz, ddz
 
 
 @njit(cache=True, inline="always")
@@ -231,12 +270,7 @@ def equations_2dof(s, p, out, dcc, want_out):
         fxr *= k
         fy *= k
         mz *= k
-    # seed Eq. 19: the spring beyond FLANGE_L / FLANGE_R (+-delta, or the flange points)
-    flange = 0.0
-    if y_r > p[P.FLANGE_L]:
-        flange = p[P.KR] * (y_r - p[P.FLANGE_L])
-    elif y_r < p[P.FLANGE_R]:
-        flange = p[P.KR] * (y_r - p[P.FLANGE_R])
+    flange = flange_spring(y_r, p[P.FLANGE_L], p[P.FLANGE_R], p[P.KR])  # seed Eq. 19
     susp_y = -2.0 * (p[P.KY] * y + p[P.CY] * vy)  # seed Eq. 17
     # lateral parts of N_L, N_R (seed Eqs. 5-6); on a table the wheels' vertical loads
     # weight / 2 each times the contact slopes, the flange's among them (MODEL.md 12)
@@ -304,7 +338,7 @@ def equations_3dof(s, p, out, dcc, want_out):
     m, r0, lam, a, b = p[P.M], p[P.R0], p[P.LAM], p[P.A], p[P.B]
     ix, iy, iz = p[P.IX], p[P.IY], p[P.IZ]
     kphi, cz = p[P.KPHI], p[P.CZ]
-    omega = speed / r0
+    omega = speed / p[P.ROLLING_RADIUS]
     spin_rate = omega + vspin
     # the rails' lateral alignment at the wheelset (MODEL.md 9.2): contact geometry,
     # creepages and flange see the motion relative to the track (_r), the suspension and
@@ -315,40 +349,57 @@ def equations_3dof(s, p, out, dcc, want_out):
     yaw_r = yaw - dyt
     vyaw_r = vyaw - speed * ddyt
     ay_t = speed * speed * ddyt  # the track's lateral acceleration under the wheelset
-    # constraints, seed Eqs. 21-22, and their derivatives
-    roll = kphi * y_r
-    vroll = kphi * vy_r
+    sd0, cd0 = p[P.SIN_DELTA0], p[P.COS_DELTA0]
+    # the contact geometry: roll phi(y) and lift z(y) with their derivatives, rolling radii,
+    # the contact points' axle coordinates and the contact angles in the wheelset frame
+    if p[P.GEOM_N] > 0.0:  # the contact-geometry table (MODEL.md 12)
+        drl, drr, arm_l, arm_r, tgl, tgr, roll, dphi, ddphi, lift, dz, ddz = \
+            geometry_3dof_at(p, y_r)
+        r_l = r0 + drl
+        r_r = r0 + drr
+        cgl = 1.0 / math.sqrt(1.0 + tgl * tgl)
+        cgr = 1.0 / math.sqrt(1.0 + tgr * tgr)
+        sgl, sgr = tgl * cgl, tgr * cgr
+        m_dz = m * dz
+    else:  # the seed's: constraints seed Eqs. 21-22, a conical tread with the contact on
+        # the rail (MODEL.md 4.2)
+        roll, dphi, ddphi = kphi * y_r, kphi, 0.0
+        lift, dz, ddz = cz * y_r * y_r, 2.0 * cz * y_r, 2.0 * cz
+        r_l = r0 + lam * y_r
+        r_r = r0 - lam * y_r
+        arm_l = a - y_r  # a - d_L
+        arm_r = a + y_r  # a + d_R
+        sgl = sgr = sd0
+        cgl = cgr = cd0
+        m_dz = m * 2.0 * cz * y_r  # m dz/dy as the seed's kernels round it
+    vroll = dphi * vy_r
     sy, cy = math.sin(yaw_r), math.cos(yaw_r)
     sph, cph = math.sin(roll), math.cos(roll)
     sec = 1.0 / cy
     tan = sy * sec
-    z = -lam * a * (sec - 1.0) + cz * y_r * y_r  # seed Eq. 21
-    z_yaw = -lam * a * sec * tan  # dz/dpsi
-    vz = z_yaw * vyaw_r + 2.0 * cz * y_r * vy_r
-    z_acc0 = -lam * a * (sec * tan * tan + sec * sec * sec) * vyaw_r * vyaw_r \
-        + 2.0 * cz * vy_r * vy_r
-    # contact geometry of a conical tread with the contact on the rail (MODEL.md 4.2)
-    r_l = r0 + lam * y_r
-    r_r = r0 - lam * y_r
-    arm_l = a - y_r  # a - d_L
-    arm_r = a + y_r  # a + d_R
-    sd0, cd0 = p[P.SIN_DELTA0], p[P.COS_DELTA0]
-    # sin and cos of d0 +- roll by the angle-sum identities (four products, not four calls)
-    sdl, cdl = sd0 * cph + cd0 * sph, cd0 * cph - sd0 * sph
-    sdr, cdr = sd0 * cph - cd0 * sph, cd0 * cph + sd0 * sph
+    yaw_lift = p[P.YAW_LIFT]  # lam a
+    z = -yaw_lift * (sec - 1.0) + lift  # seed Eq. 21
+    z_yaw = -yaw_lift * sec * tan  # dz/dpsi
+    vz = z_yaw * vyaw_r + dz * vy_r
+    z_acc0 = -yaw_lift * (sec * tan * tan + sec * sec * sec) * vyaw_r * vyaw_r \
+        + ddz * vy_r * vy_r
+    # sin and cos of the contact angles in the ground frame, gamma_L + roll and gamma_R -
+    # roll (the cone's d0 +- roll), by the angle-sum identities (products, not calls)
+    sdl, cdl = sgl * cph + cgl * sph, cgl * cph - sgl * sph
+    sdr, cdr = sgr * cph - cgr * sph, cgr * cph + sgr * sph
     ux = (speed + vx) / speed
     inv_v = 1.0 / speed
     # creepages, seed Eqs. 26-31
     xi_xl = (ux * speed * cy + vy_r * sy - r_l * vyaw_r * sph - arm_l * vyaw_r * cph
              - spin_rate * r_l) * inv_v
-    xi_yl = (-(speed + vx) * cdl * sy + vy_r * cdl * cy + vz * sdl + r_l * vroll * cd0
-             + arm_l * vroll * sd0) * inv_v
-    xi_sl = (-spin_rate * sd0 + vyaw_r * cdl) * inv_v
+    xi_yl = (-(speed + vx) * cdl * sy + vy_r * cdl * cy + vz * sdl + r_l * vroll * cgl
+             + arm_l * vroll * sgl) * inv_v
+    xi_sl = (-spin_rate * sgl + vyaw_r * cdl) * inv_v
     xi_xr = (ux * speed * cy + vy_r * sy - r_r * vyaw_r * sph + arm_r * vyaw_r * cph
              - spin_rate * r_r) * inv_v
-    xi_yr = (-(speed + vx) * cdr * sy + vy_r * cdr * cy - vz * sdr + r_r * vroll * cd0
-             + arm_r * vroll * sd0) * inv_v
-    xi_sr = (spin_rate * sd0 + vyaw_r * cdr) * inv_v
+    xi_yr = (-(speed + vx) * cdr * sy + vy_r * cdr * cy - vz * sdr + r_r * vroll * cgr
+             + arm_r * vroll * sgr) * inv_v
+    xi_sr = (spin_rate * sgr + vyaw_r * cdr) * inv_v
     # frame vectors in the ground frame: i1 (yawed x), jw (axle), kw; contact t and n
     i1x, i1y = cy, sy
     jwx, jwy, jwz = -sy * cph, cy * cph, sph
@@ -365,9 +416,9 @@ def equations_3dof(s, p, out, dcc, want_out):
     rry = -arm_r * jwy - r_r * kwy
     rrz = -arm_r * jwz - r_r * kwz
     # moment arms of the normal loads about i1 (they have no axle or yaw component)
-    c_l = arm_l * cd0 - r_l * sd0
-    c_r = arm_r * cd0 - r_r * sd0
-    flange = flange_force(y_r, p[P.DELTA], p[P.KR])
+    c_l = arm_l * cgl - r_l * sgl
+    c_r = arm_r * cgr - r_r * sgr
+    flange = flange_spring(y_r, p[P.FLANGE_L], p[P.FLANGE_R], p[P.KR])  # seed Eq. 19
     damper = damper_force(b * vyaw, p[P.C1], p[P.C2], p[P.C3], p[P.C4])
     m_vertical = -2.0 * p[P.KPSI] * b * b * yaw - 2.0 * b * damper  # seed Eqs. 18, 20
     gravity = m * p[P.G_ACC] + p[P.W_EXT]
@@ -379,15 +430,15 @@ def equations_3dof(s, p, out, dcc, want_out):
     # system whose matrix does not depend on the creep coefficients (MODEL.md 4.4):
     #   Eq. 11  m x_dd                  - nlx N_L - nrx N_R = r0
     #   Eq. 12  m y_dd                  - nly N_L - nry N_R = r1
-    #   Eq. 13  2 m cz y_r y_dd + m z_yaw psi_dd - nlz N_L - nrz N_R = r2 (z_dd by Eq. 21)
-    #   Eq. 14  ix kphi y_dd            - c_l N_L + c_r N_R = r3 (phi_dd = kphi y_dd, Eq. 22)
+    #   Eq. 13  m z' y_dd + m z_yaw psi_dd - nlz N_L - nrz N_R = r2 (z_dd by Eq. 21)
+    #   Eq. 14  ix phi' y_dd            - c_l N_L + c_r N_R = r3 (phi_dd by Eq. 22)
     #   Eq. 15  iy sph psi_dd + iy theta_dd                 = r4
     #   Eq. 16  iz cph psi_dd                               = r5
     # so psi_dd and theta_dd follow from Eqs. 16 and 15, y_dd, N_L, N_R from the 3x3 of
     # Eqs. 12-14 (its inverse computed once here), x_dd from Eq. 11.
     g00, g01, g02 = m, -nly, -nry
-    g10, g11, g12 = m * 2.0 * cz * y_r, -nlz, -nrz
-    g20, g21, g22 = ix * kphi, -c_l, c_r
+    g10, g11, g12 = m_dz, -nlz, -nrz
+    g20, g21, g22 = ix * dphi, -c_l, c_r
     h00 = g11 * g22 - g12 * g21
     h01 = g02 * g21 - g01 * g22
     h02 = g01 * g12 - g02 * g11
@@ -404,9 +455,9 @@ def equations_3dof(s, p, out, dcc, want_out):
     base0 = -p[P.SW_LONG] * 2.0 * p[P.KPSI] * x  # longitudinal springs, MODEL.md E9
     base1 = -2.0 * (p[P.KY] * y + p[P.CY] * vy) - flange  # seed Eqs. 17, 19
     # z_dd and phi_dd follow y_dd - ay_t (the track's yaw acceleration is neglected)
-    base2 = -gravity - m * z_acc0 + m * 2.0 * cz * y_r * ay_t
+    base2 = -gravity - m * z_acc0 + m_dz * ay_t
     base3 = -(iz - iy) * vyaw * vyaw * sph * cph + iy * vyaw * cph * spin_rate \
-        + ix * kphi * ay_t
+        + ix * dphi * ay_t - ix * ddphi * vy_r * vy_r
     base4 = -iy * vyaw * vroll * cph - (ix - iz) * vroll * vyaw * cph
     base5 = iz * vyaw * vroll * sph - iy * vroll * (spin_rate + vyaw * sph) \
         + ix * vyaw * vroll * sph  # the gyroscopic terms the seed calls w(...)
@@ -479,8 +530,8 @@ def equations_3dof(s, p, out, dcc, want_out):
     out[Out.VZ] = vz
     out[Out.ROLL] = roll
     out[Out.VROLL] = vroll
-    out[Out.AZ] = z_yaw * psi_dd + 2.0 * cz * y_r * (y_dd - ay_t) + z_acc0
-    out[Out.AROLL] = kphi * (y_dd - ay_t)
+    out[Out.AZ] = z_yaw * psi_dd + dz * (y_dd - ay_t) + z_acc0
+    out[Out.AROLL] = dphi * (y_dd - ay_t) + ddphi * vy_r * vy_r
     # wheel forces of the rails in the track frame (running safety): creep force plus the
     # normal load's lateral / vertical part, the flange force on the flanging wheel;
     # Y_L + Y_R = m y_dd - suspension force (the lateral row of the system above)

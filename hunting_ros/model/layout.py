@@ -56,6 +56,10 @@ DERIVED_SLOTS = (
     ("FLANGE_L", "lateral shift beyond which the flange spring k_r acts on the left "
                  "wheel: delta, or the table's flange point [m]"),
     ("FLANGE_R", "and on the right wheel (negative) [m]"),
+    ("ROLLING_RADIUS", "the centred rolling radius, Omega = V / it: r0, or on a table the "
+                       "mean of its centre row's radii [m]"),
+    ("YAW_LIFT", "c of the yaw's lift -c (sec(psi) - 1) in the 3dof: lam a (seed Eq. 21), "
+                 "on a table tan(gamma) e at the centre [m]"),
 ) + tuple((f"SHAPE_{i}", "coefficient of the shape table (contact.shape_table)")
           for i in range(SHAPE_SIZE))
 
@@ -72,8 +76,9 @@ N_PARAM = len(P)
 
 
 class Geom(IntEnum):
-    """Columns of the contact-geometry table the 2dof kernels read (MODEL.md 12), each a
-    function of the lateral shift y of the wheelset relative to the track.
+    """Columns of the contact-geometry table (MODEL.md 12), each a function of the lateral
+    shift y of the wheelset relative to the track: the 2dof reads RL ... SD, the 3dof RL,
+    RR, PHI and EL ... Z.
     """
 
     RL = 0  # r_L - r0: left rolling radius over the nominal [m]
@@ -85,6 +90,11 @@ class Geom(IntEnum):
     PHI = 6  # roll angle phi [rad]
     C = 7  # the roll rate's lever in the lateral creepage, r + a tan(gamma) (mean) [m]
     SD = 8  # (sin gamma_R - sin gamma_L) / (2 r0): spin creepage the wheels do not share [1/m]
+    EL = 9  # the left contact point's coordinate along the axle from its centre [m]
+    ER = 10  # the right one's (positive) [m]
+    TL = 11  # tan(gamma_L): the left contact angle in the wheelset frame [-]
+    TR = 12  # tan(gamma_R) [-]
+    Z = 13  # lift z of the axle centre over its centred height (the yaw's part apart) [m]
 
 
 N_GEOM = len(Geom)

@@ -129,6 +129,8 @@ def pack(config: Config) -> np.ndarray:
         "GEOM_OFF": float(N_PARAM + n_track),
         "FLANGE_L": flange_l,
         "FLANGE_R": flange_r,
+        "ROLLING_RADIUS": ws.r0 if geometry is None else geometry.rolling_radius(ws.r0),
+        "YAW_LIFT": ws.lam * ws.a if geometry is None else geometry.yaw_lift,
     }
     for name, value in derived.items():
         p[P[name]] = value

@@ -133,8 +133,7 @@ def geometry_source(config: Config) -> tuple[str, str]:
     """(where the dynamics take the contact geometry from: seed, cone_table or profiles;
     where the flange spring takes hold: clearance or geometry).
 
-    :raises ParameterError: the seed's geometry asked for with other profiles, or a
-        model that cannot run on a table yet
+    :raises ParameterError: the seed's geometry asked for with other profiles
     """
     wr = config.wheel_rail
     source = wr.contact_geometry
@@ -146,12 +145,6 @@ def geometry_source(config: Config) -> tuple[str, str]:
             f"contact_geometry {source}: the seed's geometry is a cone on knife-edge rails "
             f"with radii r0, not wheel {wr.wheel_profile!r} on rail {wr.rail_profile!r}; "
             "use contact_geometry profiles (or auto)")
-    if source != "seed" and config.options.model != "2dof":
-        raise ParameterError(
-            f"contact_geometry {source} (wheel {wr.wheel_profile!r} on rail "
-            f"{wr.rail_profile!r}): the {config.options.model} model does not run on "
-            "contact-geometry tables yet, only the 2dof (MODEL.md 12); use model 2dof, or "
-            "the seed's cone on knife_edge")
     flange = wr.flange_model
     if flange == "auto":
         flange = "clearance" if source != "profiles" else "geometry"
@@ -173,12 +166,18 @@ class KernelGeometry:
     values: np.ndarray  # (N_GEOM, n)
     slopes: np.ndarray  # (N_GEOM, n)
     flange: tuple[float, float] = (math.inf, -math.inf)  # flange points, left and right [m]
+    yaw_lift: float = 0.0  # c of the 3dof's yaw lift -c (sec psi - 1) [m] (P.YAW_LIFT)
 
     def packed(self) -> np.ndarray:
         """Node by node, the N_GEOM values, then the N_GEOM slopes (``layout.P.GEOM_OFF``;
         ``equations.geometry_at`` reads them so).
         """
         return np.concatenate([self.values, self.slopes]).T.ravel()
+
+    def rolling_radius(self, r0: float) -> float:
+        """The centred rolling radius (P.ROLLING_RADIUS): the mean of the centre row's."""
+        k = self.values.shape[1] // 2
+        return r0 + 0.5 * float(self.values[Geom.RL][k] + self.values[Geom.RR][k])
 
 
 def _shifts(config: Config) -> np.ndarray:
@@ -187,14 +186,17 @@ def _shifts(config: Config) -> np.ndarray:
 
 
 def cone_table(config: Config) -> KernelGeometry:
-    """The seed's cone geometry (contact fixed at +-a: r = r0 +- lam y, the roll of seed
-    Eq. 22, contact angle delta0 = atan(lam), no unshared spin) as a table, values and
-    slopes exact: the 2dof on it equals the seed's formulas to rounding (test).
+    """The seed's cone geometry as a table, values and slopes exact: r = r0 +- lam y, the
+    roll of seed Eq. 22, contact angle delta0 = atan(lam), no unshared spin; the 2dof's
+    contact fixed at +-a (seed section 3), the 3dof's on the rail (axle coordinates a -+ y,
+    seed Eqs. 3-4) with the lift of seed Eq. 21. Each model on it equals the seed's
+    formulas to rounding (tests).
     """
     ws = config.wheelset
     y = _shifts(config)
     lam, a, r0 = ws.lam, ws.a, ws.r0
     kphi = lam / (a - lam * r0)  # seed Eq. 22, as system.pack's KPHI
+    cz = lam * a / (a - lam * r0) ** 2  # seed Eq. 21, as system.pack's CZ
     delta0 = math.atan(lam)
     tan_d0 = math.sin(delta0) / math.cos(delta0)  # as the kernel forms it
     ones, zeros = np.ones_like(y), np.zeros_like(y)
@@ -205,9 +207,13 @@ def cone_table(config: Config) -> KernelGeometry:
                               (Geom.TM, tan_d0 * ones, zeros), (Geom.G, kphi * y, kphi * ones),
                               (Geom.PHI, kphi * y, kphi * ones),
                               (Geom.C, (r0 + a * lam) * ones, zeros),
-                              (Geom.SD, zeros, zeros)):
+                              (Geom.SD, zeros, zeros),
+                              (Geom.EL, a - y, -ones), (Geom.ER, a + y, ones),
+                              (Geom.TL, tan_d0 * ones, zeros), (Geom.TR, tan_d0 * ones, zeros),
+                              (Geom.Z, cz * y * y, 2.0 * cz * y)):
         values[col], slopes[col] = value, slope
-    return KernelGeometry(float(y[0]), float(y[1] - y[0]), values, slopes)
+    return KernelGeometry(float(y[0]), float(y[1] - y[0]), values, slopes,
+                          yaw_lift=lam * a)
 
 
 def _profile_columns(config: Config) -> KernelGeometry:
@@ -245,9 +251,20 @@ def _profile_columns(config: Config) -> KernelGeometry:
     values[Geom.C] = (0.5 * (radius[:, 0] + radius[:, 1]) + 0.25 * (lever_l + lever_r)
                       * (np.tan(angle[:, 0]) + np.tan(angle[:, 1])))
     values[Geom.SD] = (np.sin(angle[:, 1]) - np.sin(angle[:, 0])) / (2.0 * r0)
+    # the 3dof's: contact points in the wheelset frame, angles there, the lift
+    offsets = [side.wheel_offset for side in contacts.inputs.sides()]
+    wheel_y = np.array([p.wheel_y for p in rows])
+    values[Geom.EL] = offsets[0] + wheel_y[:, 0]
+    values[Geom.ER] = offsets[1] + wheel_y[:, 1]
+    values[Geom.TL] = np.tan(angle[:, 0])
+    values[Geom.TR] = np.tan(angle[:, 1])
+    values[Geom.Z] = np.array([p.lift for p in rows])
     # slopes of a monotone cubic (PCHIP): no overshoot where the contact point jumps
     slopes = np.array([PchipInterpolator(y, v).derivative()(y) for v in values])
-    return KernelGeometry(float(y[0]), float(y[1] - y[0]), values, slopes, flange)
+    k = len(y) // 2  # the centre row
+    yaw_lift = 0.25 * (values[Geom.TL][k] + values[Geom.TR][k]) * (values[Geom.EL][k]
+                                                                     + values[Geom.ER][k])
+    return KernelGeometry(float(y[0]), float(y[1] - y[0]), values, slopes, flange, yaw_lift)
 
 
 _TABLES: dict = {}  # (wheel_rail section, r0, a, lam) -> KernelGeometry, per process
