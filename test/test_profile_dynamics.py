@@ -214,3 +214,70 @@ def test_equivalent_cones_beside_the_profile_model(tmp_path, capsys):
     assert "cone of tan gamma_e(3 mm)" in capsys.readouterr().out
     assert main(["critical-speed", "--equivalent-cone", "12"]) == 2
     assert "--equivalent-cone 12" in capsys.readouterr().err
+
+
+@pytest.fixture(scope="module")
+def s1002_branch():
+    """2dof SCC 0 kN on S1002/60E1 1:40, from its Hopf point over 15-45 m/s."""
+    from hunting_ros.analysis.continuation import continue_case
+
+    config = load_config(model="2dof", contact="scc", wheel_profile="s1002",
+                         rail_profile="60e1", **PERFECT)
+    return config, continue_case(config, 15.0, 45.0)
+
+
+def _cycle_at(branch, speed):
+    return min((p for p in branch.points if p.stable), key=lambda p: abs(p.speed - speed))
+
+
+def test_continuation_on_profiles_subcritical_with_its_fold_confirmed_by_brute_force(
+        s1002_branch):
+    """The branch leaves the Hopf point (33.02 m/s) unstable towards lower speeds and turns
+    stable at a fold near 17.3 m/s (the nonlinear critical speed; measured 17.26): from a
+    6 mm start the stepper hunts at 0.5 m/s above the fold with the cycle's amplitude
+    (1 %) and dies out 0.5 m/s below it (slowly, so near the fold: below a tenth of the
+    cycle's amplitude after 40 s and halving within 10 s).
+    """
+    from hunting_ros.analysis.continuation import summarise
+
+    config, branches = s1002_branch
+    summary = summarise(branches)
+    assert summary["hopf_type"] == "subcritical"
+    fold = summary["nonlinear_critical_speed"]
+    assert 15.0 < fold < 0.7 * summary["hopf_speed"], summary
+    above = trace(config.replace(speed=fold + 0.5), 40.0, 0.005, y0=0.006)
+    below = trace(config.replace(speed=fold - 0.5), 40.0, 0.005, y0=0.006)
+    cycle = _cycle_at(branches[0], fold + 0.5)
+    assert abs(cycle.speed - fold - 0.5) < 0.1
+    assert np.abs(above.y[-400:]).max() == pytest.approx(cycle.amplitude_y, rel=0.01)
+    late, earlier = np.abs(below.y[-400:]).max(), np.abs(below.y[-2400:-2000]).max()
+    assert late < 0.1 * cycle.amplitude_y and late < 0.5 * earlier, (late, earlier)
+
+
+def test_continuation_on_profiles_radau_and_the_multiplier(s1002_branch):
+    """The stable cycle at 24 m/s (2 mm, across the contact point's jump at 0.22 mm): Radau
+    from it over 25 periods keeps its period within 5e-4 and amplitude within 1e-3 (the
+    cone's bounds of the issue; measured 1e-5 and 3e-5); the stepper from it perturbed by 3 %
+    returns at the rate of its leading Floquet multiplier (3 %; measured 0.889 per period
+    against 0.89-0.91 along the branch) and the trivial multiplier is 1 within 0.03.
+    """
+    from test_continuation import full_state, peak_errors, radau_crossings
+
+    config, branches = s1002_branch
+    point = _cycle_at(branches[0], 24.0)
+    assert point.amplitude_y > 0.001 and abs(point.trivial - 1.0) < 0.03
+    at = config.replace(speed=point.speed)
+    times, sol = radau_crossings(at, full_state(config, point), point.speed,
+                                 25 * point.period * 1.02)
+    assert len(times) >= 25
+    assert abs(np.mean(np.diff(times[-10:])) / point.period - 1.0) < 5e-4
+    t = np.linspace(times[-3], times[-1], 4000)
+    assert abs(np.abs(sol.sol(t)[State.Y]).max() / point.amplitude_y - 1.0) < 1e-3
+    mu = float(np.abs(point.multipliers).max())
+    s0 = full_state(config, point)
+    s0[[State.Y, State.VY]] *= 1.03
+    run = simulate(at, 80 * point.period, s0)
+    errors = peak_errors(run, point.amplitude_y)
+    assert np.all(errors[5:60] > 0)
+    rate = math.exp(np.polyfit(np.arange(5, 60), np.log(errors[5:60]), 1)[0])
+    assert abs(rate / mu - 1.0) < 0.03, (rate, mu)

@@ -321,7 +321,10 @@ def summarise(branches: Sequence[Branch]) -> dict:
 
     The nonlinear critical speed is the lowest speed at which a stable cycle was found:
     the Hopf speed when the branch leaves it stable towards higher speeds
-    (supercritical), else the fold where an unstable branch turns stable.
+    (supercritical), else the fold where an unstable branch turns stable. None when the
+    branch leaves the speed range below its Hopf point unstable: a stable cycle may then
+    exist below the range (S1002/60E1's 3dof below 15 m/s), and the lowest one found in
+    the range would overstate the speed.
     """
     main = branches[0]
     hopf = next((s for s in main.specials if s.kind == "hopf"), None)
@@ -336,6 +339,10 @@ def summarise(branches: Sequence[Branch]) -> dict:
                    if s.kind == "fold" and s.beside_stable]
     if hopf_type == "supercritical":
         candidates.append(hopf.speed)
+    last = main.points[-1] if main.points else None
+    if (last is not None and hopf is not None and not last.stable
+            and last.speed < hopf.speed and main.message == "speed range left"):
+        candidates = []  # left the range below unstable: lower than any found (docstring)
 
     def speeds(kind: str) -> tuple[float, ...]:
         return tuple(round(s.speed, 4) for b in branches for s in b.specials

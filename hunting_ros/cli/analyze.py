@@ -26,6 +26,7 @@ def run(args: argparse.Namespace) -> int:
     from ..analysis.plots import ramp_figure
     from ..analysis.recorded import analyze_recording
     from ..analysis.report import analysis_lines
+    from ..model.wheel_rail import flange_clearance
     from ..recording.runs import load_run
 
     loaded = load_run(args.run)
@@ -35,5 +36,5 @@ def run(args: argparse.Namespace) -> int:
     write_json(args, [r.to_json() for r in results])
     write_plot(args, lambda path: ramp_figure(
         results, loaded.t, loaded.y, loaded.vy, path,
-        track=loaded.config.track.track_irregularity, delta=loaded.config.wheelset.delta))
+        track=loaded.config.track.track_irregularity, delta=flange_clearance(loaded.config)))
     return 0

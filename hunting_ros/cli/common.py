@@ -296,6 +296,7 @@ def continuation_run(args: argparse.Namespace, config, sweeps: list) -> int:
     from ..analysis.plots import continuation_figure
     from ..analysis.report import continuation_csv, continuation_table, sweep_csv
     from ..analysis.results import SweepWithContinuation
+    from ..model.wheel_rail import flange_clearance
 
     check_speed_range(args)
     perfect_track_only(args, "continuation follows periodic orbits of")
@@ -317,6 +318,6 @@ def continuation_run(args: argparse.Namespace, config, sweeps: list) -> int:
         write_json(args, [r.to_json() for r in results])
         write_csv(args, lambda: continuation_csv(results))
     write_plot(args, lambda path: continuation_figure(results, path,
-                                                      delta=config.wheelset.delta,
+                                                      delta=flange_clearance(config),
                                                       sweeps=sweeps))
     return 0 if all(r.success for r in results) else 1

@@ -54,6 +54,7 @@ def run(args: argparse.Namespace) -> int:
     from ..analysis.report import sweep_csv, sweep_line
     from ..analysis.steady import WINDOW
     from ..analysis.sweep import Case, speed_grid, sweep
+    from ..model.wheel_rail import flange_clearance
 
     config = config_of(args)
     if args.duration < 3 * WINDOW:
@@ -73,5 +74,5 @@ def run(args: argparse.Namespace) -> int:
     write_json(args, [r.to_json() for r in results])
     write_csv(args, lambda: sweep_csv(results))
     write_plot(args, lambda path: bifurcation_figure(results, path,
-                                                     delta=config.wheelset.delta))
+                                                     delta=flange_clearance(config)))
     return 0

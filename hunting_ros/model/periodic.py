@@ -5,7 +5,8 @@ The flow map of the wheelset for shooting: periodic orbits and their Floquet mul
 ``linear.reduced_states``: y, psi and rates for the 2dof; x, y, psi, their rates and the
 spin rate for the 3dof; the spin angle is ignorable) over a time T at a speed V with the
 same compiled RK4 as every other run, in N = ceil(T / time_step) equal steps of T / N (its
-stiffness substeps included), on the seed's perfect track. The continuation of limit
+stiffness substeps included; on a contact-geometry table TABLE_STEP_DIVISOR times as many),
+on the seed's perfect track. The continuation of limit
 cycles (``analysis/continuation.py``) is built on it.
 """
 
@@ -20,6 +21,16 @@ from .layout import P, State
 from .linear import equilibrium, jacobian, perfect_track, reduced_states
 from .params import Config
 from .system import pack
+
+# On a contact-geometry table the flow map is integrated in steps this much finer than
+# time_step: where the contact point jumps (S1002/60E1 at +-0.22 mm) the table changes its
+# slopes within one 0.1 mm interval, which a hunting wheelset crosses in a few time steps,
+# and the monodromy matrix (forward differences of the map) loses its trivial multiplier:
+# 2dof SCC S1002/60E1 at 22-26 m/s, the trivial multiplier 0.98-1.09 at time_step (at 24
+# m/s merged with the leading one into 0.94 +- 0.09j), 0.98-1.01 at a quarter of it,
+# 0.999-1.002 at a sixteenth; the leading one 0.82-0.91, 0.88-0.91 and 0.890-0.897, where a
+# perturbed run decays by 0.889 per period (docs/ANALYSIS.md)
+TABLE_STEP_DIVISOR = 4
 
 # the continuation's units of the reduced coordinates (m, rad, m/s, rad/s) and of T and V
 SCALES = {"x": 1e-4, "y": 1e-3, "yaw": 1e-3, "vx": 1e-3, "vy": 1e-2, "vyaw": 1e-2,
@@ -48,6 +59,8 @@ class Flow:
         self.config = config
         self.p = pack(config)
         self.dt = config.operating.time_step
+        if self.p[P.GEOM_N] > 0.0:
+            self.dt /= TABLE_STEP_DIVISOR
         self.states = reduced_states(config)
         self._index = list(self.states)  # positions of the reduced state in the full one
         self.labels = tuple(s.name.lower() for s in self.states)
