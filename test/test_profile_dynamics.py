@@ -281,3 +281,40 @@ def test_continuation_on_profiles_radau_and_the_multiplier(s1002_branch):
     assert np.all(errors[5:60] > 0)
     rate = math.exp(np.polyfit(np.arange(5, 60), np.log(errors[5:60]), 1)[0])
     assert abs(rate / mu - 1.0) < 0.03, (rate, mu)
+
+
+def test_continuation_beside_the_equivalent_cones(tmp_path, capsys):
+    """`continuation --equivalent-cone`: the profiles' branch and the two cones' in one JSON
+    object, plot and three tables; each cone's Hopf point is its linear critical speed
+    (critical-speed --equivalent-cone's, 1e-3) and supercritical; the profiles' branch
+    leaves 25-40 m/s below its Hopf point unstable, so its nonlinear critical speed is not
+    claimed (None: it lies lower, 17.3 m/s). An amplitude outside 1-10 mm exits 2.
+    """
+    import json
+
+    from hunting_ros.analysis.critical_speed import equivalent_cones
+    from hunting_ros.analysis.results import ContinuationCase
+    from hunting_ros.cli import main
+
+    out, plot = tmp_path / "cones.json", tmp_path / "cones.png"
+    assert main(["continuation", "--model", "2dof", "--contact", "scc", "--axle-loads", "0",
+                 "--speed-min", "25", "--speed-max", "40", "--no-progress", "--set",
+                 "wheel_profile=s1002", "--set", "rail_profile=60e1", "--set",
+                 "track_irregularity=none", "--equivalent-cone", "--json", str(out),
+                 "--plot", str(plot)]) == 0
+    got = json.loads(out.read_text())
+    profiles, cone, centre = (ContinuationCase.from_json(got[k][0])
+                              for k in ("profiles", "cone", "centre_cone"))
+    assert profiles.hopf_type == "subcritical" and profiles.nonlinear_critical_speed is None
+    config = load_config(model="2dof", contact="scc", wheel_profile="s1002",
+                         rail_profile="60e1", **PERFECT)
+    linear = equivalent_cones(config)
+    assert got["conicity"] == pytest.approx(linear.conicity, rel=1e-12)
+    for case, want in ((cone, linear.cone.speed), (centre, linear.centre_cone.speed)):
+        assert case.hopf_type == "supercritical"
+        assert case.hopf_speed == pytest.approx(want, rel=1e-3)
+    assert plot.stat().st_size > 10_000
+    text = capsys.readouterr().out
+    assert "cone of tan gamma_e(3 mm) = 0.18" in text and "cone of the centre slope" in text
+    assert main(["continuation", "--equivalent-cone", "0.5"]) == 2
+    assert "--equivalent-cone 0.5" in capsys.readouterr().err

@@ -60,8 +60,17 @@ def equivalent_cones(config: Config, amplitude: float = 0.003,
 
     :raises ParameterError: the profiles cannot be used (``wheel_rail.geometry_source``)
     """
-    centre = centre_conicity(config)
-    lam = equivalent_conicity(config).at(amplitude)
+    lam, cone, centre, centre_cone = cone_configs(config, amplitude)
     return EquivalentCones(linear_critical_speed(config, axle_load), float(amplitude),
-                           lam, linear_critical_speed(as_cone(config, lam), axle_load),
-                           centre, linear_critical_speed(as_cone(config, centre), axle_load))
+                           lam, linear_critical_speed(cone, axle_load),
+                           centre, linear_critical_speed(centre_cone, axle_load))
+
+
+def cone_configs(config: Config, amplitude: float = 0.003
+                 ) -> tuple[float, Config, float, Config]:
+    """(tan gamma_e at ``amplitude``, its cone, the centre conicity, its cone): the seed's
+    cones that stand in for ``config``'s profiles (``as_cone``).
+    """
+    lam = float(equivalent_conicity(config).at(amplitude))
+    centre = float(centre_conicity(config))
+    return lam, as_cone(config, lam), centre, as_cone(config, centre)

@@ -134,12 +134,14 @@ def _runs(points: Sequence[CyclePoint]) -> list[list[CyclePoint]]:
 
 def continuation_figure(cases: Sequence[ContinuationCase], path: str | Path, title: str = "",
                         delta: float | None = 0.00923,
-                        sweeps: Sequence[CaseResult] = ()) -> Path:
+                        sweeps: Sequence[CaseResult] = (),
+                        labels: Sequence[str] | None = None) -> Path:
     """Limit-cycle branches of ``hunting continuation``: amplitude max |y|, hunting
     frequency and the largest non-trivial Floquet multiplier against speed, one colour per
     case; stable cycles solid, unstable dashed, the equilibrium (y = 0) solid up to the
     Hopf point and dashed beyond; special points marked; the brute-force sweep's points
-    (``sweeps``, matched by case) overlaid as small markers.
+    (``sweeps``, matched by case) overlaid as small markers; ``labels`` in place of the
+    cases' own (one per case).
     """
     fig, axes = plt.subplots(3, 1, figsize=(8, 10), sharex=True,
                              gridspec_kw={"height_ratios": [3, 1.4, 1.4]})
@@ -148,8 +150,8 @@ def continuation_figure(cases: Sequence[ContinuationCase], path: str | Path, tit
     by_case = {r.case: r for r in sweeps}
     kinds_seen: set[str] = set()
     mixed_laws = len({c.creep_law for c in cases}) > 1
-    for colour, case in zip(_COLOURS * 3, cases):
-        label = case.label
+    for n, (colour, case) in enumerate(zip(_COLOURS * 3, cases)):
+        label = case.label if labels is None else labels[n]
         if case.creep_law != "linear":
             label += f", {case.creep_law} mu {case.friction_coefficient:g}"
         elif mixed_laws:

@@ -287,6 +287,26 @@ def sibling(path: str, suffix: str) -> str:
     return str(p.with_name(p.stem + suffix + p.suffix))
 
 
+# ----- the equivalent cones beside a profile model (`critical-speed`, `continuation`) -----
+def add_equivalent_cone(parser: argparse.ArgumentParser) -> None:
+    """--equivalent-cone [MM]."""
+    parser.add_argument("--equivalent-cone", nargs="?", const=3.0, default=None,
+                        type=positive, metavar="MM",
+                        help="beside the profile model: the cone of its equivalent "
+                        "conicity at MM mm amplitude (EN 15302, 1-10 mm; default 3) and the "
+                        "cone of its centre slope")
+
+
+def equivalent_cone_ok(args: argparse.Namespace, verb: str) -> bool:
+    """False (having said why) if --equivalent-cone's amplitude is outside EN 15302's."""
+    amplitude = getattr(args, "equivalent_cone", None)
+    if amplitude is not None and not 1.0 <= amplitude <= 10.0:
+        print(f"hunting {verb}: error: --equivalent-cone {amplitude:g}: the amplitude must "
+              "be 1-10 mm (EN 15302's range)", file=sys.stderr)
+        return False
+    return True
+
+
 # ----- continuation, for `continuation` and `sweep --method continuation|both` -----
 def continuation_run(args: argparse.Namespace, config, sweeps: list) -> int:
     """Continuation of every case of the arguments: the table of special points, JSON

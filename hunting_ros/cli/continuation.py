@@ -7,7 +7,23 @@ import json
 from pathlib import Path
 
 from ..model.params import ParameterError
-from .common import add_cases, add_outputs, add_work, config_of, continuation_run
+from .common import (
+    add_cases,
+    add_equivalent_cone,
+    add_outputs,
+    add_work,
+    cases,
+    config_of,
+    continuation_run,
+    equivalent_cone_ok,
+    progress,
+    say,
+    sibling,
+    write_csv,
+    write_json,
+    write_plot,
+    write_text,
+)
 
 NAME = "continuation"
 HELP = "limit-cycle branches with Floquet stability"
@@ -31,6 +47,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                 plot_help="write the bifurcation diagram as PNG")
     parser.add_argument("--sweep-json", metavar="FILE", help="overlay the points of a "
                         "`hunting sweep --json` file on the plot")
+    add_equivalent_cone(parser)
 
 
 def _load_sweep_json(path: str) -> list:
@@ -46,6 +63,50 @@ def _load_sweep_json(path: str) -> list:
 
 def run(args: argparse.Namespace) -> int:
     """Follow every case's branches, then report."""
+    if not equivalent_cone_ok(args, NAME):
+        return 2
     config = config_of(args)
+    if args.equivalent_cone is not None:
+        return _beside_the_cones(args, config)
     sweeps = _load_sweep_json(args.sweep_json) if args.sweep_json else []
     return continuation_run(args, config, sweeps)
+
+
+def _beside_the_cones(args: argparse.Namespace, config) -> int:
+    """Every case on the profiles, on the cone of tan gamma_e at the amplitude asked for
+    and on the cone of the centre slope (``critical_speed.cone_configs``): the three tables,
+    one JSON object, CSV files (the cones' beside --csv: _cone, _centre_cone) and one
+    diagram.
+    """
+    from ..analysis.continuation import continuation_cases
+    from ..analysis.critical_speed import cone_configs
+    from ..analysis.plots import continuation_figure
+    from ..analysis.report import continuation_csv, continuation_table
+    from ..model.wheel_rail import flange_clearance
+
+    amplitude = args.equivalent_cone / 1000.0
+    lam, cone, centre, centre_cone = cone_configs(config, amplitude)
+    variants = (("profiles", "profiles", config),
+                ("cone", f"cone of tan gamma_e({args.equivalent_cone:g} mm) = {lam:.4f}", cone),
+                ("centre_cone", f"cone of the centre slope {centre:.4f}", centre_cone))
+    results = {}
+    with progress(args, "continuation", unit="m/s") as bar:
+        for key, _, variant in variants:
+            results[key] = continuation_cases(cases(args), variant, args.speed_min,
+                                              args.speed_max, args.jobs, args.scheduler,
+                                              not args.no_period_two,
+                                              lambda done, total: bar(done, 3 * total))
+    say(args, "\n\n".join(f"{title}:\n{continuation_table(results[key])}"
+                          for key, title, _ in variants))
+    write_json(args, {"amplitude_m": amplitude, "conicity": lam, "centre_conicity": centre,
+                      **{key: [r.to_json() for r in results[key]] for key, _, _ in variants}})
+    write_csv(args, lambda: continuation_csv(results["profiles"]))
+    if getattr(args, "csv", None) and args.csv != "-":
+        for key in ("cone", "centre_cone"):
+            write_text(sibling(args.csv, f"_{key}"), continuation_csv(results[key]))
+    everything = [r for key, _, _ in variants for r in results[key]]
+    labels = [f"{r.label}, {title}" for key, title, _ in variants for r in results[key]]
+    write_plot(args, lambda path: continuation_figure(
+        everything, path, labels=labels, delta=flange_clearance(config),
+        title="profiles beside their equivalent cones (the cones' flange: the seed's delta)"))
+    return 0 if all(r.success for r in everything) else 1

@@ -3,15 +3,15 @@
 from __future__ import annotations
 
 import argparse
-import sys
 
 from .common import (
     add_config,
+    add_equivalent_cone,
     add_model,
     add_outputs,
     config_of,
+    equivalent_cone_ok,
     parameter,
-    positive,
     say,
     write_json,
 )
@@ -32,11 +32,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--table", action="store_true",
                         help="every model x contact x axle load 0, 18, 120 kN (the README "
                         "table, Markdown); ignores --model, --contact, --axle-load")
-    parser.add_argument("--equivalent-cone", nargs="?", const=3.0, default=None,
-                        type=positive, metavar="MM",
-                        help="beside the profile model: the cone of its equivalent "
-                        "conicity at MM mm amplitude (EN 15302, 1-10 mm; default 3) and the "
-                        "cone of its centre slope")
+    add_equivalent_cone(parser)
 
 
 def run(args: argparse.Namespace) -> int:
@@ -49,9 +45,7 @@ def run(args: argparse.Namespace) -> int:
         say(args, critical_speed_markdown(rows))
         write_json(args, [r.to_json() for r in rows])
         return 0 if all(r.success for r in rows) else 1
-    if args.equivalent_cone is not None and not 1.0 <= args.equivalent_cone <= 10.0:
-        print(f"hunting critical-speed: error: --equivalent-cone {args.equivalent_cone:g}: "
-              "the amplitude must be 1-10 mm (EN 15302's range)", file=sys.stderr)
+    if not equivalent_cone_ok(args, NAME):
         return 2
     config = config_of(args, model=args.model, contact=args.contact, axle_load=args.axle_load)
     if args.equivalent_cone is not None:
