@@ -2,8 +2,10 @@
 
 Prints, for 3dof-dcc and 2dof-scc: the achieved factor and the share of overrun ticks at
 factor 1 with 100 Hz and 1 kHz publishing, and the factor reached at factor 0 (as fast as
-possible) with 100 Hz publishing. In-process node, a subscriber on every output topic in
-the same process. Run: ``source .ci/env && python bench/bench_node.py [--seconds S]``.
+possible) with 100 Hz publishing; with ``--profiles`` each case also on S1002 / 60E1 1:40
+(the contact-geometry table, issue 21), in turns with the cone. In-process node, a
+subscriber on every output topic in the same process. Run: ``source .ci/env && python
+bench/bench_node.py [--seconds S] [--profiles] [--drift 0]``.
 """
 
 from __future__ import annotations
@@ -23,14 +25,18 @@ from hunting_ros.ros.sim_node import SimNode  # noqa: E402
 OUTPUT_TOPICS = subscriber_view()  # the published topics of the topic table
 
 CASES = [("3dof", "dcc"), ("2dof", "scc")]
+PROFILES = {"wheel_profile": "s1002", "rail_profile": "60e1"}
 
 
-def run(model: str, contact: str, rate: float, factor: float, seconds: float) -> dict:
-    """One node run; returns achieved factor and overrun share."""
+def run(model: str, contact: str, rate: float, factor: float, seconds: float,
+        geometry: dict | None = None) -> dict:
+    """One node run (on the seed's cone, or with the ``geometry`` parameters); returns
+    achieved factor and overrun share.
+    """
     with ros_context() as ctx:
         node = SimNode(context=ctx, parameter_overrides=overrides(
             model=model, contact=contact, publish_rate=rate, real_time_factor=factor,
-            speed=50.0))
+            speed=50.0, **(geometry or {})))
         probe = Probe(ctx, OUTPUT_TOPICS)  # a subscriber on every output
         ex = make_executor(ctx, node, probe.node)
         spin_until(ex, lambda: node.sim_time > 0.2, 10.0)  # warm-up (JIT, discovery)
@@ -60,20 +66,25 @@ def main() -> None:
     parser.add_argument("--seconds", type=float, default=10.0, help="wall time per run")
     parser.add_argument("--drift", type=float, default=60.0,
                         help="wall seconds of the drift run at factor 1 (0: skip)")
+    parser.add_argument("--profiles", action="store_true",
+                        help="each case also on S1002 / 60E1 (at 50 m/s both)")
     args = parser.parse_args()
     if args.drift > 0:
         print(f"drift: sim time after {args.drift:g} s of wall time at factor 1 (3dof-dcc, "
               f"100 Hz): {drift(args.drift):+.4f} s from wall time (target within 0.010)",
               flush=True)
     print(f"sim_node benchmark, {args.seconds:g} s wall per run, time_step 0.5 ms")
-    print(f"{'case':10} {'publish':>8} {'target':>7} {'achieved':>9} {'overruns':>9} "
+    print(f"{'case':10} {'wheel':6} {'publish':>8} {'target':>7} {'achieved':>9} {'overruns':>9} "
           f"{'lag resets':>10}")
+    geometries = [("cone", None)] + ([("s1002", PROFILES)] if args.profiles else [])
     for model, contact in CASES:
         for rate, factor in ((100.0, 1.0), (1000.0, 1.0), (100.0, 0.0)):
-            r = run(model, contact, rate, factor, args.seconds)
-            target = "max" if factor == 0 else f"{factor:g}"
-            print(f"{model}-{contact:5} {rate:7.0f}Hz {target:>7} {r['factor']:9.3f} "
-                  f"{r['overrun_pct']:8.2f}% {r['lag_resets']:10d}", flush=True)
+            for name, geometry in geometries:  # in turns: the same machine state for both
+                r = run(model, contact, rate, factor, args.seconds, geometry)
+                target = "max" if factor == 0 else f"{factor:g}"
+                print(f"{model}-{contact:5} {name:6} {rate:7.0f}Hz {target:>7} "
+                      f"{r['factor']:9.3f} {r['overrun_pct']:8.2f}% {r['lag_resets']:10d}",
+                      flush=True)
 
 
 if __name__ == "__main__":

@@ -318,3 +318,21 @@ def test_continuation_beside_the_equivalent_cones(tmp_path, capsys):
     assert "cone of tan gamma_e(3 mm) = 0.18" in text and "cone of the centre slope" in text
     assert main(["continuation", "--equivalent-cone", "0.5"]) == 2
     assert "--equivalent-cone 0.5" in capsys.readouterr().err
+
+
+def test_nadal_takes_the_flange_angle_of_the_profiles():
+    """Nadal's Y/Q limit: with the seed's cone from flange_angle_deg; on S1002 from the
+    profile's steepest active flange face, 70.0 deg (EN 13715's S1002 has a 70 deg flank),
+    whatever flange_angle_deg says.
+    """
+    from hunting_ros.model.safety import Limits, nadal_limit
+    from hunting_ros.model.wheel_rail import flange_angle
+
+    cone = load_config(y_over_q_criterion="nadal", flange_angle_deg=60.0, **PERFECT)
+    assert flange_angle(cone) is None
+    assert Limits.of(cone).y_over_q == pytest.approx(nadal_limit(60.0, 0.36), rel=1e-12)
+    s1002 = cone.replace(wheel_profile="s1002", rail_profile="60e1")
+    assert flange_angle(s1002) == pytest.approx(70.0, abs=0.1)
+    assert Limits.of(s1002).y_over_q == pytest.approx(
+        nadal_limit(flange_angle(s1002), 0.36), rel=1e-12)
+    assert Limits.of(s1002).y_over_q == pytest.approx(1.20, abs=0.005)

@@ -27,6 +27,8 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.signal import butter
 
+from .wheel_rail import flange_angle
+
 WINDOW_2M = 2.0  # [m] sliding-mean window of Y/Q and sum Y (EN 14363)
 WINDOW_RMS = 100.0  # [m] sliding r.m.s. window of the instability criterion (EN 14363)
 BAND_HALF_WIDTH = 2.0  # [Hz] of the band-pass around f0 (EN 14363 / UIC 518)
@@ -58,8 +60,9 @@ class Limits:
         the static axle load P0 is the wheelset's weight plus the external load.
         """
         sf, ws = config.safety, config.wheelset
-        ratio = (sf.y_over_q_limit if sf.y_over_q_criterion == "en14363"
-                 else nadal_limit(sf.flange_angle_deg, sf.nadal_friction))
+        ratio = sf.y_over_q_limit
+        if sf.y_over_q_criterion == "nadal":  # the profiles' flange angle where they have one
+            ratio = nadal_limit(flange_angle(config) or sf.flange_angle_deg, sf.nadal_friction)
         load = config.operating.axle_load if axle_load is None else axle_load
         shift = prudhomme_limit(ws.m * ws.g + load, sf.prudhomme_alpha)
         return Limits(ratio, shift, 0.5 * shift)

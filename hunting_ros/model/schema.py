@@ -345,7 +345,9 @@ SCHEMA: tuple[Spec, ...] = (
        "derailment limit of the 2 m sliding mean of Y/Q: en14363 (y_over_q_limit) or "
        "nadal (from flange_angle_deg and nadal_friction)"),
     _f("y_over_q_limit", "safety", 0.8, "-", "(Y/Q)_lim of EN 14363", 0.0, 5.0, lo_open=True),
-    _f("flange_angle_deg", "safety", 70.0, "deg", "flange angle gamma for Nadal's limit",
+    _f("flange_angle_deg", "safety", 70.0, "deg", "flange angle gamma for Nadal's limit "
+       "with the seed's cone; on profiles with a flange the profiles' own (the steepest "
+       "contact angle, MODEL.md 12)",
        0.0, 90.0, lo_open=True, hi_open=True),
     _f("nadal_friction", "safety", 0.36, "-", "flange/rail friction mu for Nadal's limit",
        0.0, 1.0),

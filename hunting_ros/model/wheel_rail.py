@@ -303,6 +303,23 @@ def flange_clearance(config: Config) -> float:
     return config.wheelset.delta
 
 
+def flange_angle(config: Config) -> float | None:
+    """The wheels' flange angle [deg] (Nadal's gamma): the steepest slope of each wheel
+    profile's active flange face, the smaller of the two; None without flange geometry
+    (``flange_model`` clearance: the seed's cone, whose ``flange_angle_deg`` is then used).
+    """
+    _, flange = geometry_source(config)
+    if flange != "geometry":
+        return None
+    inputs = geometry_input(config)
+    steepest = []
+    for wheel in (inputs.wheel_left, inputs.wheel_right):
+        lo, hi = wheel.span
+        y = np.linspace(lo, hi, int((hi - lo) / 1e-5) + 1)  # 0.01 mm
+        steepest.append(math.degrees(math.atan(float(np.max(wheel.height(y, 1))))))
+    return min(steepest)
+
+
 def centre_conicity(config: Config) -> float:
     """The small-amplitude conicity the dynamics see: the slope of Delta r / 2 at the
     centre of the kernel table (lam for the seed's cone formulas).
