@@ -336,3 +336,44 @@ def test_nadal_takes_the_flange_angle_of_the_profiles():
     assert Limits.of(s1002).y_over_q == pytest.approx(
         nadal_limit(flange_angle(s1002), 0.36), rel=1e-12)
     assert Limits.of(s1002).y_over_q == pytest.approx(1.20, abs=0.005)
+
+
+def test_markers_draw_the_profiles_in_contact():
+    """wheelset_markers on S1002/60E1: the rails' and wheels' cross-sections (ns
+    profiles, LINE_STRIP); along a hunting run each wheel's section touches its rail's (the
+    smallest vertical gap within 0.02 mm of zero: the wheel placed by the table's lift and
+    roll at the true shift, the rail as the solver placed it). The seed's knife edges draw
+    none.
+    """
+    from builtin_interfaces.msg import Time
+    from visualization_msgs.msg import Marker
+
+    from hunting_ros.ros.markers import WheelsetMarkers
+
+    config = load_config(wheel_profile="s1002", rail_profile="60e1", speed=40.0,
+                         initial_lateral_displacement=0.004, **PERFECT)
+    sections = wheel_rail.cross_sections(config)
+    markers = WheelsetMarkers(config.wheelset.a, config.wheelset.r0, 1e-4, sections)
+    stepper = Stepper(config)
+    shifts = []
+    for _ in range(60):
+        stepper.advance(20)
+        snap = stepper.snapshot()
+        lines = [m for m in markers.build(Time(), snap, 0.0, 20.0).markers
+                 if m.ns == "profiles"]
+        assert len(lines) == 4 and {m.type for m in lines} == {Marker.LINE_STRIP}
+        rails, wheels = lines[:2], lines[2:]
+        for rail, wheel in zip(rails, wheels):
+            ry, rz = (np.array([getattr(p, c) for p in rail.points]) for c in "yz")
+            wy, wz = (np.array([getattr(p, c) for p in wheel.points]) for c in "yz")
+            order = np.argsort(ry)
+            under = (wy > ry.min()) & (wy < ry.max())
+            gap = wz[under] - np.interp(wy[under], ry[order], rz[order])
+            assert abs(gap.min()) < 2e-5, gap.min()
+        shifts.append(snap.lateral_displacement)
+    assert np.ptp(shifts) > 0.004  # the run moved across the tread
+    seed = load_config(**PERFECT)
+    assert wheel_rail.cross_sections(seed) is None
+    plain = WheelsetMarkers(seed.wheelset.a, seed.wheelset.r0, 1e-4, None)
+    assert not [m for m in plain.build(Time(), Stepper(seed).snapshot(), 0.0, 20.0).markers
+                if m.ns == "profiles"]

@@ -288,7 +288,7 @@ class ContactPoint:
 
     shift: float  # lateral shift of the axle centre [m]
     roll: float  # [rad], positive: the left side up
-    lift: float  # height of the axle centre above its centred height [m]
+    lift: float  # height of the axle centre above the nominal radius, height - r0 [m]
     height: float  # height of the axle centre above the rail tops [m]
     wheel_y: tuple[float, float]  # contact on each wheel, local y [m] (left, right)
     radius: tuple[float, float]  # rolling radii [m]

@@ -258,7 +258,8 @@ def _profile_columns(config: Config) -> KernelGeometry:
     values[Geom.ER] = offsets[1] + wheel_y[:, 1]
     values[Geom.TL] = np.tan(angle[:, 0])
     values[Geom.TR] = np.tan(angle[:, 1])
-    values[Geom.Z] = np.array([p.lift for p in rows])
+    height = np.array([p.height for p in rows])
+    values[Geom.Z] = height - height[len(y) // 2]  # over the centred height (0 there)
     # slopes of a monotone cubic (PCHIP): no overshoot where the contact point jumps
     slopes = np.array([PchipInterpolator(y, v).derivative()(y) for v in values])
     k = len(y) // 2  # the centre row
@@ -329,3 +330,55 @@ def centre_conicity(config: Config) -> float:
         return config.wheelset.lam
     k = table.values.shape[1] // 2
     return 0.5 * float(table.slopes[Geom.RL][k] - table.slopes[Geom.RR][k])
+
+
+# ----- the profiles as drawn (ros/markers.py) -----
+
+SECTION_STEP = 1e-3  # [m] between the drawn points of a cross-section
+
+
+@dataclass(frozen=True)
+class Sections:
+    """The cross-sections of ``config``'s wheels and rails for drawing: the rails placed in
+    the track (Y signed, left positive; Z up, rail tops at 0), the wheels about the axle
+    centre in the wheelset frame (lateral signed, vertical up), and the contact geometry
+    that places the wheels.
+    """
+
+    rails: tuple[tuple[np.ndarray, np.ndarray], tuple[np.ndarray, np.ndarray]]
+    wheels: tuple[tuple[np.ndarray, np.ndarray], tuple[np.ndarray, np.ndarray]]
+    shifts: np.ndarray  # the contact table's shifts [m], and at each
+    heights: np.ndarray  # the axle centre's height over the rail tops [m]
+    rolls: np.ndarray  # and the roll [rad]
+
+    def wheel_in_track(self, side: int, shift: float) -> tuple[np.ndarray, np.ndarray]:
+        """Wheel ``side`` (0 left, 1 right) at the axle's lateral ``shift`` on the track,
+        lifted and rolled as rigid contact on both rails puts it (the table's lift and roll,
+        linear between its rows), in the track (as ``geometry.Side.wheel_points``).
+        """
+        height = float(np.interp(shift, self.shifts, self.heights))
+        roll = float(np.interp(shift, self.shifts, self.rolls))
+        lateral, vertical = self.wheels[side]
+        c, s = math.cos(roll), math.sin(roll)
+        return shift + lateral * c - vertical * s, height + lateral * s + vertical * c
+
+
+def cross_sections(config: Config) -> Sections | None:
+    """The drawn cross-sections of ``config``'s profiles, or None for knife-edge rails (the
+    seed's, drawn as the markers' plain rails).
+    """
+    if config.wheel_rail.rail_profile == "knife_edge":
+        return None
+    inputs = geometry_input(config)
+    rails, wheels = [], []
+    for side in inputs.sides():
+        keep = np.arange(0, len(side.rail_y), max(1, int(round(
+            SECTION_STEP / np.median(np.diff(side.rail_y))))))
+        rails.append((side.sign * side.rail_y[keep], side.rail_z[keep]))
+        lo, hi = side.wheel.span
+        yw = np.linspace(lo, hi, int((hi - lo) / SECTION_STEP) + 1)
+        wheels.append((side.sign * (side.wheel_offset + yw),
+                       -(side.radius - side.wheel.height(yw))))
+    contacts = contact_table(config)
+    return Sections(tuple(rails), tuple(wheels), contacts.shift, contacts.column("height"),
+                    contacts.column("roll"))

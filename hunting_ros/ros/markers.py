@@ -6,7 +6,11 @@ origin on the track centre line at rail-top height, travelling with the wheelset
 TF tree is needed: set the display / fixed frame to ``track``. The lateral motion (y, yaw,
 roll, z) is drawn ``exaggeration`` times larger than it is, so that millimetres of hunting
 show; the sleepers scroll with the distance travelled; creep-force arrows start at the
-contact points; a wheel in flange contact turns red.
+contact points; a wheel in flange contact turns red. With real profiles (not knife-edge
+rails) their cross-sections are drawn too, at true scale in the plane x = 0 (namespace
+``profiles``): the rails as placed, each wheel at the wheelset's true lateral shift on
+the track, lifted and rolled as the contact geometry puts it (zoom in on a rail to see the
+contact).
 """
 
 from __future__ import annotations
@@ -20,11 +24,13 @@ from std_msgs.msg import ColorRGBA, Header
 from visualization_msgs.msg import Marker, MarkerArray
 
 from ..model.outputs import JOINT_NAMES, Snapshot
+from ..model.wheel_rail import Sections
 
 FRAME = "track"
 RAIL_LENGTH = 12.0  # [m] drawn track length
 SLEEPER_SPACING = 0.6  # [m]
 LOAD_SCALE = 5e-6  # [m/N] normal-load arrows: 1 m per 200 kN
+SECTION_WIDTH = 0.002  # [m] line width of the profiles' cross-sections
 
 # the colours of the drawing, (r, g, b): the markers' and the live scene's (scene.py)
 PALETTE = {"grey": (0.6, 0.6, 0.65), "brown": (0.45, 0.3, 0.2), "steel": (0.3, 0.35, 0.4),
@@ -105,8 +111,10 @@ class WheelsetMarkers:
     :param force_scale: creep-force arrow length per newton [m/N]
     """
 
-    def __init__(self, a: float, r0: float, force_scale: float) -> None:
+    def __init__(self, a: float, r0: float, force_scale: float,
+                 sections: Sections | None = None) -> None:
         self.a, self.r0, self.force_scale = a, r0, force_scale
+        self.sections = sections
         identity = Quaternion(w=1.0)
 
         def marker(ident: int, kind: int, scale: Vector3, color: ColorRGBA,
@@ -137,9 +145,24 @@ class WheelsetMarkers:
             arrow.points = [Point(), Point()]
         self.label = marker(50, Marker.TEXT_VIEW_FACING, Vector3(z=0.15), WHITE, "label",
                             Point(z=2 * r0 + 0.5))
+        # the profiles' cross-sections at true scale (ns "profiles", x = 0): the rails fixed,
+        # the wheels at the true lateral shift, lifted and rolled by the contact geometry
+        self.rail_sections, self.wheel_sections = [], []
+        if sections is not None:
+            for k, (y, z) in enumerate(sections.rails):
+                line = marker(60 + k, Marker.LINE_STRIP, Vector3(x=SECTION_WIDTH), GREY,
+                              "profiles")
+                line.points = [Point(y=float(a), z=float(b)) for a, b in zip(y, z)]
+                self.rail_sections.append(line)
+            for k, (y, _) in enumerate(sections.wheels):
+                line = marker(62 + k, Marker.LINE_STRIP, Vector3(x=SECTION_WIDTH), STEEL,
+                              "profiles")
+                line.points = [Point() for _ in y]
+                self.wheel_sections.append(line)
         self.array = MarkerArray(markers=[*self.rails, self.sleepers, self.axle, *self.wheels,
                                           *self.contacts, *self.creep, *self.loads,
-                                          self.label])
+                                          self.label, *self.rail_sections,
+                                          *self.wheel_sections])
 
     def build(self, stamp: Time, snap: Snapshot, distance: float, exaggeration: float
               ) -> MarkerArray:
@@ -172,4 +195,11 @@ class WheelsetMarkers:
             top.x, top.y, top.z = point.x, point.y, point.z + LOAD_SCALE * d.loads[i]
             tip.x, tip.y, tip.z = point.x, point.y, point.z
         self.label.text = label(snap, exaggeration)
+        if self.sections is not None:
+            shift = snap.lateral_displacement  # on the track, as the frame is
+            for i, line in enumerate(self.wheel_sections):
+                ys, zs = self.sections.wheel_in_track(i, shift)
+                for point, y, z in zip(line.points, ys.tolist(), zs.tolist()):
+                    point.y, point.z = y, z
+                line.color = RED if d.flange_side == ("left", "right")[i] else STEEL
         return self.array

@@ -41,6 +41,7 @@ from ..model.outputs import Snapshot
 from ..model.params import Config, ParameterError, from_flat
 from ..model.safety import SafetyMonitor, SafetySample
 from ..model.schema import SCHEMA
+from ..model.wheel_rail import cross_sections
 from ..recording import RecordingError
 from ..recording.runs import end_metadata, start_metadata
 from ..recording.topics import COMMANDS, OUTPUTS, topic_of
@@ -115,7 +116,8 @@ class SimNode(Node):
         self._build_model()
         self._snapshot: Snapshot = self.stepper.snapshot()
         self._markers = WheelsetMarkers(self.config.wheelset.a, self.config.wheelset.r0,
-                                        self.settings.marker_force_scale)
+                                        self.settings.marker_force_scale,
+                                        cross_sections(self.config))
         self._scene = None
         if self._live is not None:
             from .scene import WheelsetScene  # the Foxglove SDK's types: only when on
