@@ -1,5 +1,5 @@
-"""Benchmark of the 2dof right-hand side on a contact-geometry table against the seed's
-cone formulas (issue 21: aim at most 1.5x), same run.
+"""Benchmark of the right-hand side on a contact-geometry table against the seed's cone
+formulas (issue 21: aim at most 1.5x), same run, 2dof and 3dof (``--model``).
 
 Each case steps 20 s of simulated time at 30 m/s from a 5 mm disturbance with RK4 at the
 configured 0.5 ms step (Stepper, the node's path) on the seed's perfect track (``--track``
@@ -7,7 +7,7 @@ another, e.g. erri_low, the shipped config's), ``--repeat`` runs interleaved aft
 warm-up: the seed's cone (formulas), the same cone tabulated (cone_table: the same
 trajectory through the table path) and S1002 on 60E1 at 1:40 (profiles). Prints the median
 ns per evaluation and the ratios to the formulas. Run: ``source .ci/env && python
-bench/bench_profile_rhs.py [--repeat N] [--track KIND]``.
+bench/bench_profile_rhs.py [--repeat N] [--track KIND] [--model 2dof,3dof]``.
 """
 
 from __future__ import annotations
@@ -26,9 +26,9 @@ CASES = {
 }
 
 
-def per_evaluation(contact: str, changes: dict, track: str) -> float:
+def per_evaluation(model: str, contact: str, changes: dict, track: str) -> float:
     """Seconds per right-hand-side evaluation of one 20 s run."""
-    stepper = Stepper(load_config(model="2dof", contact=contact, speed=SPEED,
+    stepper = Stepper(load_config(model=model, contact=contact, speed=SPEED,
                                   initial_lateral_displacement=Y0, track_irregularity=track,
                                   **changes))
     steps = int(round(SECONDS / stepper.dt))
@@ -43,16 +43,17 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeat", type=int, default=7, help="runs per case (median)")
     parser.add_argument("--track", default="none", help="track_irregularity (default none)")
+    parser.add_argument("--model", default="2dof,3dof", help="comma list (default both)")
     args = parser.parse_args()
-    for contact in ("scc", "dcc"):
+    for model, contact in [(m, c) for m in args.model.split(",") for c in ("scc", "dcc")]:
         for changes in CASES.values():  # warm-up: compile, tables
-            per_evaluation(contact, changes, args.track)
+            per_evaluation(model, contact, changes, args.track)
         times = {name: [] for name in CASES}
         for _ in range(args.repeat):
             for name, changes in CASES.items():
-                times[name].append(per_evaluation(contact, changes, args.track))
+                times[name].append(per_evaluation(model, contact, changes, args.track))
         base = statistics.median(times["cone, formulas"])
-        print(f"2dof {contact} (median of {args.repeat}, {SECONDS:g} s at {SPEED:g} m/s "
+        print(f"{model} {contact} (median of {args.repeat}, {SECONDS:g} s at {SPEED:g} m/s "
               f"from {1000 * Y0:g} mm, track {args.track}):")
         for name in CASES:
             ns = statistics.median(times[name])

@@ -377,3 +377,29 @@ def test_markers_draw_the_profiles_in_contact():
     plain = WheelsetMarkers(seed.wheelset.a, seed.wheelset.r0, 1e-4, None)
     assert not [m for m in plain.build(Time(), Stepper(seed).snapshot(), 0.0, 20.0).markers
                 if m.ns == "profiles"]
+
+
+@pytest.mark.parametrize("track", ["none", "erri_low"])
+@pytest.mark.parametrize("contact", ["scc", "dcc"])
+def test_the_3dof_hunts_on_its_flanges_with_the_wheels_loaded(contact, track):
+    """3dof on S1002/60E1 at 40 m/s from 4 mm: flange hunting beyond the flange points for
+    8 s, every step finite and the state valid (before the 3dof's columns went on smoothly
+    beyond the flange points, a held roll and lift made its normal-load system singular
+    there: division by zero in the kernel). On the perfect track both normal loads stay
+    positive (measured above 2.8 kN); on the shipped rough track SCC unloads a wheel
+    fully for moments (down to -1.6 kN, the rigid 3dof's lift-off), DCC not (3.3 kN).
+    """
+    config = load_config(model="3dof", contact=contact, speed=40.0,
+                         initial_lateral_displacement=0.004, wheel_profile="s1002",
+                         rail_profile="60e1", track_irregularity=track)
+    flange = wheel_rail.flange_clearance(config)
+    stepper = Stepper(config)
+    largest, lightest = 0.0, math.inf
+    for _ in range(400):
+        assert stepper.advance(40)
+        snap = stepper.snapshot()
+        largest = max(largest, abs(snap.lateral_displacement))
+        lightest = min(lightest, snap.left.normal_load, snap.right.normal_load)
+    assert snap.health.valid and largest > flange and math.isfinite(lightest)
+    if track == "none" or contact == "dcc":
+        assert lightest > 0.0

@@ -105,6 +105,28 @@ def test_resim_reproduces_the_run(bag):
     assert result.max_abs_yaw_deviation == 0.0
 
 
+def test_a_run_on_profiles_re_simulates_exactly(tmp_path):
+    """A recording on S1002 / 60E1 (3dof DCC, the contact-geometry table) stores its
+    profiles with the configuration, and `hunting resim` rebuilds the table from them and
+    reproduces the recorded states exactly.
+    """
+    path = tmp_path / "run"
+    with ros_context() as ctx:
+        node = SimNode(context=ctx, parameter_overrides=overrides(
+            record=True, record_path=str(path), real_time_factor=0.0, speed=40.0,
+            initial_lateral_displacement=0.004, wheel_profile="s1002", rail_profile="60e1"))
+        ex = make_executor(ctx, node)
+        wait_for(ex, lambda: node.sim_time > 3.0, "3 s of sim time", 120.0)
+        node.destroy_node()
+    run = load_run(path)
+    assert (run.config.wheel_rail.wheel_profile, run.config.wheel_rail.rail_profile) == (
+        "s1002", "60e1")
+    assert max(abs(y) for y in run.y) > 0.003
+    result = resimulate(run)
+    assert result.samples == len(run.t) > 100
+    assert result.max_abs_y_deviation == 0.0 and result.max_abs_yaw_deviation == 0.0
+
+
 def test_a_run_with_resets_re_simulates_exactly(tmp_path):
     """Resets (the service and the cmd/reset topic) are recorded on cmd/reset with the
     commands around them; `hunting resim` replays them in order: deviation 0.

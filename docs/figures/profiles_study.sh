@@ -15,7 +15,7 @@ range=(--speed-min 5 --speed-max 60)
 hunting critical-speed --model 2dof --contact scc "${profiles[@]}" --equivalent-cone \
   --json "$out/profiles_cones.json" > /dev/null
 read -r lam3 lam0 < <(python -c "import json,sys; d=json.load(open(sys.argv[1]));
-print(d['conicity'], d['centre_conicity'])" "$out/profiles_cones.json")
+print(d['equivalent_conicity'], d['centre_conicity'])" "$out/profiles_cones.json")
 
 hunting continuation "${cases[@]}" "${range[@]}" "${profiles[@]}" --jobs 2 --no-progress \
   --json "$out/profiles_continuation.json" --plot "$out/profiles_continuation.png"

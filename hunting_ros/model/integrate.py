@@ -102,7 +102,12 @@ class Stepper:
 
     def advance(self, n_steps: int) -> bool:
         """Take ``n_steps`` outer steps; False if the state stopped being finite."""
-        done, sub = self._advance(self.state, self.p, self.dt, n_steps, self.work, self.out)
+        try:
+            done, sub = self._advance(self.state, self.p, self.dt, n_steps, self.work,
+                                      self.out)
+        except ZeroDivisionError:  # a singular step (the kernels' Python error model)
+            self.state[:] = np.nan  # as a state that stopped being finite: held, named
+            return False
         self.steps += done
         self.substeps += sub
         return done == n_steps

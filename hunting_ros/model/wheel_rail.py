@@ -231,8 +231,20 @@ def _profile_columns(config: Config) -> KernelGeometry:
     right = max((p for p in contacts.points if p.shift < 0.0), key=lambda p: p.angle[1])
     flange = (float(left.shift) if left.angle[0] >= FLANGE_MIN_ANGLE else math.inf,
               float(right.shift) if right.angle[1] >= FLANGE_MIN_ANGLE else -math.inf)
+    grid_rows = rows
     rows = [left if v > flange[0] else right if v < flange[1] else row
-            for v, row in zip(y, rows)]
+            for v, row in zip(y, grid_rows)]
+    # the 3dof's contact points and angles beyond the flange points hold the last tread
+    # contact before the jump onto the flange: with the flange's 70 deg contact and the
+    # wheel's lift and roll held, the 3dof's normal loads are indeterminate (its 3x3
+    # system singular at 67-70 deg, met in flange hunting at 40 m/s); lift and roll are
+    # continuous across the jump, so only the contact point's quantities differ
+    left_tread = max((p for p in contacts.points if p.shift < flange[0]),
+                     key=lambda p: p.shift)
+    right_tread = min((p for p in contacts.points if p.shift > flange[1]),
+                      key=lambda p: p.shift)
+    rows_3dof = [left_tread if v > flange[0] else right_tread if v < flange[1] else row
+                 for v, row in zip(y, grid_rows)]
     roll = np.array([p.roll for p in rows])
     radius = np.array([p.radius for p in rows])
     angle = np.array([p.angle for p in rows])
@@ -253,13 +265,29 @@ def _profile_columns(config: Config) -> KernelGeometry:
     values[Geom.SD] = (np.sin(angle[:, 1]) - np.sin(angle[:, 0])) / (2.0 * r0)
     # the 3dof's: contact points in the wheelset frame, angles there, the lift
     offsets = [side.wheel_offset for side in contacts.inputs.sides()]
-    wheel_y = np.array([p.wheel_y for p in rows])
+    wheel_y = np.array([p.wheel_y for p in rows_3dof])
+    angle_3dof = np.array([p.angle for p in rows_3dof])
     values[Geom.EL] = offsets[0] + wheel_y[:, 0]
     values[Geom.ER] = offsets[1] + wheel_y[:, 1]
-    values[Geom.TL] = np.tan(angle[:, 0])
-    values[Geom.TR] = np.tan(angle[:, 1])
+    values[Geom.TL] = np.tan(angle_3dof[:, 0])
+    values[Geom.TR] = np.tan(angle_3dof[:, 1])
     height = np.array([p.height for p in rows])
     values[Geom.Z] = height - height[len(y) // 2]  # over the centred height (0 there)
+    # beyond the flange points roll and lift go on at their slopes on the tread side of
+    # the jump: held, they would kink there, and the 3dof's lift acceleration z'' v_y^2
+    # (2400 /m times v_y^2 over the 0.1 mm interval) would throw the normal loads negative
+    for col, of in ((Geom.PHI, lambda p: p.roll), (Geom.Z, lambda p: p.height)):
+        for k, (edge, tread) in enumerate(((flange[0], left_tread), (flange[1], right_tread))):
+            if not math.isfinite(edge):
+                continue
+            inner = [p for p in contacts.points if (p.shift < tread.shift if k == 0 else
+                                                    p.shift > tread.shift)]
+            before = min(inner, key=lambda p: abs(p.shift - (tread.shift - (1 - 2 * k)
+                                                             * 1e-4)))
+            slope = (of(tread) - of(before)) / (tread.shift - before.shift)
+            beyond = (y > edge) if k == 0 else (y < edge)
+            base = of(tread) - (height[len(y) // 2] if col == Geom.Z else 0.0)
+            values[col][beyond] = base + slope * (y[beyond] - tread.shift)
     # slopes of a monotone cubic (PCHIP): no overshoot where the contact point jumps
     slopes = np.array([PchipInterpolator(y, v).derivative()(y) for v in values])
     k = len(y) // 2  # the centre row
