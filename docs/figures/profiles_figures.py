@@ -22,6 +22,22 @@ def _v(speed) -> str:
     return "-" if speed is None else f"{speed:.2f}"
 
 
+def _folds(case) -> str:
+    """The folds by where they sit: the pair beside the Hopf point (below 0.2 mm, at the
+    contact point's first jump), the turn to stable tread hunting (0.2-1 mm), and those at
+    the second jump (4-6 mm), each group as its speed range and count.
+    """
+    folds = [s for b in case.branches[:1] for s in b.specials if s.kind == "fold"]
+    groups = []
+    for name, lo, hi in (("beside Hopf", 0.0, 2e-4), ("turn", 2e-4, 1e-3),
+                         ("at 4.8 mm", 1e-3, 1.0)):
+        v = sorted(s.speed for s in folds if lo <= s.amplitude_y < hi)
+        if v:
+            span = f"{v[0]:.2f}" if len(v) == 1 else f"{v[0]:.2f}-{v[-1]:.2f} ({len(v)})"
+            groups.append(f"{name} {span}")
+    return "; ".join(groups) or "-"
+
+
 def main(where: Path) -> None:
     profiles = _cases(where / "profiles_continuation.json")
     cone = _cases(where / "profiles_cone3mm_continuation.json")
@@ -37,20 +53,18 @@ def main(where: Path) -> None:
                             delta=0.0062, title=f"{model.upper()} on S1002 / 60E1 1:40, "
                             "1435 / 1360 mm, perfect track")
     lam3, lam0 = cones["equivalent_conicity"], cones["centre_conicity"]
-    print("| case | linear (Hopf) | Hopf type | nonlinear, continuation | nonlinear, brute "
-          "force large | flange onset | folds | cone tan γe(3 mm) = "
-          f"{lam3:.3f}: Hopf / nonlinear | cone of the centre slope {lam0:.3f}: Hopf / "
-          "nonlinear |")
-    print("|---|---:|---|---:|---:|---:|---|---:|---:|")
+    print("| case | linear (Hopf) | Hopf type | nonlinear: continuation / brute force "
+          "large | flange onset: continuation / brute force | folds [m/s] | cone tan γe(3 mm) "
+          f"= {lam3:.3f}: Hopf (type) | cone of the centre slope {lam0:.3f}: Hopf (type) |")
+    print("|---|---:|---|---:|---:|---|---:|---:|")
     for key, c in profiles.items():
         s, a, b = sweeps.get(key), cone[key], centre[key]
-        folds = ", ".join(f"{v:.2f}" for v in c.fold_speeds) or "-"
         print(f"| {c.label} | {_v(c.hopf_speed or c.linear_critical_speed)} | "
-              f"{c.hopf_type or '-'} | {_v(c.nonlinear_critical_speed)} | "
+              f"{c.hopf_type or '-'} | {_v(c.nonlinear_critical_speed)} / "
               f"{_v(s.nonlinear_critical_speed if s else None)} | "
-              f"{_v(c.flange_onset_speed)} | {folds} | {_v(a.hopf_speed)} / "
-              f"{_v(a.nonlinear_critical_speed)} | {_v(b.hopf_speed)} / "
-              f"{_v(b.nonlinear_critical_speed)} |")
+              f"{_v(c.flange_onset_speed)} / {_v(s.flange_onset_speed if s else None)} | "
+              f"{_folds(c)} | {_v(a.hopf_speed)} ({a.hopf_type}) | "
+              f"{_v(b.hopf_speed)} ({b.hopf_type}) |")
 
 
 if __name__ == "__main__":
