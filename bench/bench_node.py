@@ -3,7 +3,8 @@
 Prints, for 3dof-dcc and 2dof-scc: the achieved factor and the share of overrun ticks at
 factor 1 with 100 Hz and 1 kHz publishing, and the factor reached at factor 0 (as fast as
 possible) with 100 Hz publishing; with ``--profiles`` each case also on S1002 / 60E1 1:40
-(the contact-geometry table, issue 21), in turns with the cone. In-process node, a
+(the contact-geometry table, issue 21), in turns with the cone, both at 30 m/s (S1002
+hunts on its tread there; at the cone's 50 m/s it derails and the node holds). In-process node, a
 subscriber on every output topic in the same process. Run: ``source .ci/env && python
 bench/bench_node.py [--seconds S] [--profiles] [--drift 0]``.
 """
@@ -29,14 +30,14 @@ PROFILES = {"wheel_profile": "s1002", "rail_profile": "60e1"}
 
 
 def run(model: str, contact: str, rate: float, factor: float, seconds: float,
-        geometry: dict | None = None) -> dict:
+        geometry: dict | None = None, speed: float = 50.0) -> dict:
     """One node run (on the seed's cone, or with the ``geometry`` parameters); returns
     achieved factor and overrun share.
     """
     with ros_context() as ctx:
         node = SimNode(context=ctx, parameter_overrides=overrides(
             model=model, contact=contact, publish_rate=rate, real_time_factor=factor,
-            speed=50.0, **(geometry or {})))
+            speed=speed, **(geometry or {})))
         probe = Probe(ctx, OUTPUT_TOPICS)  # a subscriber on every output
         ex = make_executor(ctx, node, probe.node)
         spin_until(ex, lambda: node.sim_time > 0.2, 10.0)  # warm-up (JIT, discovery)
@@ -67,7 +68,8 @@ def main() -> None:
     parser.add_argument("--drift", type=float, default=60.0,
                         help="wall seconds of the drift run at factor 1 (0: skip)")
     parser.add_argument("--profiles", action="store_true",
-                        help="each case also on S1002 / 60E1 (at 50 m/s both)")
+                        help="each case also on S1002 / 60E1, both at 30 m/s (at 50 m/s "
+                        "S1002 derails within a second: Y/Q above 0.8, the node holds)")
     args = parser.parse_args()
     if args.drift > 0:
         print(f"drift: sim time after {args.drift:g} s of wall time at factor 1 (3dof-dcc, "
@@ -80,7 +82,8 @@ def main() -> None:
     for model, contact in CASES:
         for rate, factor in ((100.0, 1.0), (1000.0, 1.0), (100.0, 0.0)):
             for name, geometry in geometries:  # in turns: the same machine state for both
-                r = run(model, contact, rate, factor, args.seconds, geometry)
+                r = run(model, contact, rate, factor, args.seconds, geometry,
+                        30.0 if args.profiles else 50.0)
                 target = "max" if factor == 0 else f"{factor:g}"
                 print(f"{model}-{contact:5} {name:6} {rate:7.0f}Hz {target:>7} "
                       f"{r['factor']:9.3f} {r['overrun_pct']:8.2f}% {r['lag_resets']:10d}",

@@ -341,9 +341,10 @@ def test_nadal_takes_the_flange_angle_of_the_profiles():
 def test_markers_draw_the_profiles_in_contact():
     """wheelset_markers on S1002/60E1: the rails' and wheels' cross-sections (ns
     profiles, LINE_STRIP); along a hunting run each wheel's section touches its rail's (the
-    smallest vertical gap within 0.02 mm of zero: the wheel placed by the table's lift and
-    roll at the true shift, the rail as the solver placed it). The seed's knife edges draw
-    none.
+    wheel placed by the table's lift and roll at the true shift, the rail as the solver
+    placed it): no penetration beyond 0.02 mm, and no gap beyond 0.1 mm (the wheel drawn
+    every 2 mm misses the contact point by up to 0.05 mm of height: measured 0.048). The
+    seed's knife edges draw none.
     """
     from builtin_interfaces.msg import Time
     from visualization_msgs.msg import Marker
@@ -369,7 +370,7 @@ def test_markers_draw_the_profiles_in_contact():
             order = np.argsort(ry)
             under = (wy > ry.min()) & (wy < ry.max())
             gap = wz[under] - np.interp(wy[under], ry[order], rz[order])
-            assert abs(gap.min()) < 2e-5, gap.min()
+            assert -2e-5 < gap.min() < 1e-4, gap.min()
         shifts.append(snap.lateral_displacement)
     assert np.ptp(shifts) > 0.004  # the run moved across the tread
     seed = load_config(**PERFECT)

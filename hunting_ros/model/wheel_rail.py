@@ -362,7 +362,8 @@ def centre_conicity(config: Config) -> float:
 
 # ----- the profiles as drawn (ros/markers.py) -----
 
-SECTION_STEP = 1e-3  # [m] between the drawn points of a cross-section
+SECTION_STEP = 2e-3  # [m] between the drawn points of a cross-section (each point costs the
+# node about 1 us per marker array; 2 mm: 103 points per side, chords within 0.04 mm)
 
 
 @dataclass(frozen=True)
