@@ -70,7 +70,7 @@
     # --- running safety, EN 14363 / UIC 518 (docs/MODEL.md section 10) ---
     y_over_q_criterion: en14363          # derailment limit of the 2 m sliding mean of Y/Q: en14363 (y_over_q_limit) or nadal (from flange_angle_deg and nadal_friction)
     y_over_q_limit: 0.8                  # (Y/Q)_lim of EN 14363 [-]
-    flange_angle_deg: 70.0               # flange angle gamma for Nadal's limit [deg]
+    flange_angle_deg: 70.0               # flange angle gamma for Nadal's limit with the seed's cone; on profiles with a flange the profiles' own (the steepest contact angle, MODEL.md 12) [deg]
     nadal_friction: 0.36                 # flange/rail friction mu for Nadal's limit [-]
     prudhomme_alpha: 1.0                 # alpha of Prud'homme's limit alpha (10 + P0/3) kN on sum Y (1: locomotives and coaches, 0.85: freight wagons) [-]
     instability_frequency: 0.0           # centre f0 of the instability criterion's band f0 +- 2 Hz; 0 = the linear hunting frequency at the current speed and load [Hz]
