@@ -6,6 +6,7 @@ subcritical Hopf point); clear errors.
 """
 
 import math
+import struct
 
 import numpy as np
 import pytest
@@ -404,3 +405,36 @@ def test_the_3dof_hunts_on_its_flanges_with_the_wheels_loaded(contact, track):
     assert snap.health.valid and largest > flange and math.isfinite(lightest)
     if track == "none" or contact == "dcc":
         assert lightest > 0.0
+
+
+def test_the_live_scene_draws_the_profiles_as_the_markers_do():
+    """The Foxglove scene on S1002/60E1: an entity `profiles` of four line strips, point for
+    point the markers' cross-sections of the same instant; none on the seed's knife edges.
+    """
+    from builtin_interfaces.msg import Time
+
+    from hunting_ros.ros.markers import WheelsetMarkers
+    from hunting_ros.ros.scene import WheelsetScene
+
+    config = load_config(wheel_profile="s1002", rail_profile="60e1", speed=40.0,
+                         initial_lateral_displacement=0.004, **PERFECT)
+    sections = wheel_rail.cross_sections(config)
+    stepper = Stepper(config)
+    stepper.advance(300)
+    snap = stepper.snapshot()
+    args = (config.wheelset.a, config.wheelset.r0, 1e-4, sections)
+    update, _ = WheelsetScene(*args).build(0, snap, 0.0, 20.0)
+    encoded = bytes(update.encode())  # the SDK's messages are opaque: read the protobuf
+    strips = [m for m in WheelsetMarkers(*args).build(Time(), snap, 0.0, 20.0).markers
+              if m.ns == "profiles"]
+    assert len(strips) == 4 and b"profiles" in encoded
+    at = 0
+    for strip in strips:  # every point's y and z as doubles, in the markers' order
+        for p in strip.points:
+            for value in (p.y, p.z):
+                if value:  # protobuf leaves a zero out
+                    at = encoded.index(struct.pack("<d", value), at) + 8
+    seed = load_config(**PERFECT)
+    plain, _ = WheelsetScene(seed.wheelset.a, seed.wheelset.r0, 1e-4).build(
+        0, Stepper(seed).snapshot(), 0.0, 20.0)
+    assert b"profiles" not in bytes(plain.encode())

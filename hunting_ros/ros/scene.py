@@ -7,8 +7,9 @@ centre line at rail-top height, travelling with the wheelset) and ``wheelset`` (
 centre, yawed and rolled), its transform from the snapshot, the lateral motion exaggerated
 as in ``wheelset_markers`` (``markers.drawn``: both draw the same parts in the same
 places). The rails and sleepers sit in ``track``; axle and wheels in ``wheelset``; the
-contact points, creep-force and normal-load arrows in ``track``. A pure builder: the
-Foxglove SDK's message types, no server.
+contact points, creep-force and normal-load arrows in ``track``; with real profiles their
+cross-sections too (entity ``profiles`` in ``track``, as ``wheelset_markers`` draws them).
+A pure builder: the Foxglove SDK's message types, no server.
 """
 
 from __future__ import annotations
@@ -22,6 +23,9 @@ from foxglove.schemas import (
     CylinderPrimitive,
     FrameTransform,
     FrameTransforms,
+    LinePrimitive,
+    LinePrimitiveLineType,
+    Point3,
     Pose,
     Quaternion,
     SceneEntity,
@@ -33,10 +37,12 @@ from foxglove.schemas import (
 )
 
 from ..model.outputs import Snapshot
+from ..model.wheel_rail import Sections
 from .markers import (
     LOAD_SCALE,
     PALETTE,
     RAIL_LENGTH,
+    SECTION_WIDTH,
     SLEEPER_SPACING,
     drawn,
     label,
@@ -69,6 +75,12 @@ def _arrow(start: tuple[float, float, float], q: Quaternion, length: float,
                           color=color)
 
 
+def _line(points: list, color: Color) -> LinePrimitive:
+    return LinePrimitive(type=LinePrimitiveLineType.LineStrip, pose=_pose(0.0, 0.0, 0.0),
+                         thickness=SECTION_WIDTH, scale_invariant=False, points=points,
+                         color=color)
+
+
 class WheelsetScene:
     """Builds the scene and transforms of an instant.
 
@@ -77,8 +89,13 @@ class WheelsetScene:
     :param force_scale: creep-force arrow length per newton [m/N]
     """
 
-    def __init__(self, a: float, r0: float, force_scale: float) -> None:
+    def __init__(self, a: float, r0: float, force_scale: float,
+                 sections: Sections | None = None) -> None:
         self.a, self.r0, self.force_scale = a, r0, force_scale
+        self.sections = sections
+        self.rail_lines = [] if sections is None else [
+            _line([Point3(x=0.0, y=float(u), z=float(v)) for u, v in zip(y, z)], GREY)
+            for y, z in sections.rails]
 
     def build(self, time_ns: int, snap: Snapshot, distance: float, exaggeration: float
               ) -> tuple[SceneUpdate, FrameTransforms]:
@@ -130,4 +147,14 @@ class WheelsetScene:
                 pose=_pose(0.0, 0.0, 2 * r0 + 0.5), billboard=True, font_size=14.0,
                 scale_invariant=True, color=WHITE,
                 text=label(snap, exaggeration))])
-        return SceneUpdate(entities=[track, wheelset, contacts]), transforms
+        entities = [track, wheelset, contacts]
+        if self.sections is not None:  # the cross-sections as wheelset_markers draws them
+            wheels = []
+            for i, name in enumerate(("left", "right")):
+                ys, zs = self.sections.wheel_in_track(i, snap.lateral_displacement)
+                wheels.append(_line([Point3(x=0.0, y=u, z=v) for u, v in
+                                     zip(ys.tolist(), zs.tolist())],
+                                    RED if d.flange_side == name else STEEL))
+            entities.append(SceneEntity(timestamp=at, frame_id=TRACK, id="profiles",
+                                        lines=self.rail_lines + wheels))
+        return SceneUpdate(entities=entities), transforms

@@ -115,14 +115,14 @@ class SimNode(Node):
         self._live = self._start_live_view()
         self._build_model()
         self._snapshot: Snapshot = self.stepper.snapshot()
+        sections = cross_sections(self.config)  # None on the seed's knife edges
         self._markers = WheelsetMarkers(self.config.wheelset.a, self.config.wheelset.r0,
-                                        self.settings.marker_force_scale,
-                                        cross_sections(self.config))
+                                        self.settings.marker_force_scale, sections)
         self._scene = None
         if self._live is not None:
             from .scene import WheelsetScene  # the Foxglove SDK's types: only when on
             self._scene = WheelsetScene(self.config.wheelset.a, self.config.wheelset.r0,
-                                        self.settings.marker_force_scale)
+                                        self.settings.marker_force_scale, sections)
         # time: stepping starts now; stamps and /clock are origin + sim time + the wall
         # time the run did not step (dropped backlog, holds), log times origin + sim time
         self.origin_ns = time.time_ns()
