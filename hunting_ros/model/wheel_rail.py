@@ -46,11 +46,35 @@ def _row_count(half: float) -> int:
     return 2 * int(round(half * 1000 * TABLE_ROWS_PER_MM)) + 1
 
 
+_KEPT = 32  # geometries whose tables a process keeps (each cache below)
+_CONTACTS: dict = {}  # geometry key -> ContactTable at the default rows, per process
+
+
+def _geometry_key(config: Config) -> tuple:
+    """All that ``geometry_input`` reads: the key of the per-process caches."""
+    ws = config.wheelset
+    return config.wheel_rail, ws.r0, ws.a, ws.lam
+
+
+def _kept(cache: dict, key, make):
+    """``cache[key]``, made by ``make()`` the first time (the oldest of _KEPT dropped)."""
+    if key not in cache:
+        if len(cache) >= _KEPT:
+            cache.pop(next(iter(cache)))
+        cache[key] = make()
+    return cache[key]
+
+
 def contact_table(config: Config, points: int | None = None) -> ContactTable:
-    """The contact-geometry table of ``config`` over +- ``lateral_shift_max``."""
+    """The contact-geometry table of ``config`` over +- ``lateral_shift_max``; at the
+    default rows computed once per geometry in a process (the kernels' columns, the drawn
+    cross-sections and the analyses share it: 2.4 s for S1002/60E1).
+    """
     half = config.wheel_rail.lateral_shift_max
-    count = points or _row_count(half)
-    return table(geometry_input(config), half, count)
+    if points is not None:
+        return table(geometry_input(config), half, points)
+    return _kept(_CONTACTS, _geometry_key(config),
+                 lambda: table(geometry_input(config), half, _row_count(half)))
 
 
 def delta_r_function(contacts: ContactTable, at: str = "rail") -> DeltaR:
@@ -296,8 +320,7 @@ def _profile_columns(config: Config) -> KernelGeometry:
     return KernelGeometry(float(y[0]), float(y[1] - y[0]), values, slopes, flange, yaw_lift)
 
 
-_TABLES: dict = {}  # (wheel_rail section, r0, a, lam) -> KernelGeometry, per process
-_TABLES_KEPT = 32
+_TABLES: dict = {}  # geometry key -> KernelGeometry, per process
 
 
 def kernel_geometry(config: Config) -> KernelGeometry | None:
@@ -310,13 +333,7 @@ def kernel_geometry(config: Config) -> KernelGeometry | None:
         return None
     if source == "cone_table":
         return cone_table(config)
-    ws = config.wheelset
-    key = (config.wheel_rail, ws.r0, ws.a, ws.lam)  # all that geometry_input reads
-    if key not in _TABLES:
-        if len(_TABLES) >= _TABLES_KEPT:
-            _TABLES.pop(next(iter(_TABLES)))
-        _TABLES[key] = _profile_columns(config)
-    return _TABLES[key]
+    return _kept(_TABLES, _geometry_key(config), lambda: _profile_columns(config))
 
 
 def flange_clearance(config: Config) -> float:
@@ -340,7 +357,7 @@ def flange_angle(config: Config) -> float | None:
     _, flange = geometry_source(config)
     if flange != "geometry":
         return None
-    inputs = geometry_input(config)
+    inputs = contact_table(config).inputs  # the profiles as loaded once (cached)
     steepest = []
     for wheel in (inputs.wheel_left, inputs.wheel_right):
         lo, hi = wheel.span
@@ -398,9 +415,9 @@ def cross_sections(config: Config) -> Sections | None:
     """
     if config.wheel_rail.rail_profile == "knife_edge":
         return None
-    inputs = geometry_input(config)
+    contacts = contact_table(config)  # the kernels' (cached), with its profiles
     rails, wheels = [], []
-    for side in inputs.sides():
+    for side in contacts.inputs.sides():
         keep = np.arange(0, len(side.rail_y), max(1, int(round(
             SECTION_STEP / np.median(np.diff(side.rail_y))))))
         rails.append((side.sign * side.rail_y[keep], side.rail_z[keep]))
@@ -408,6 +425,5 @@ def cross_sections(config: Config) -> Sections | None:
         yw = np.linspace(lo, hi, int((hi - lo) / SECTION_STEP) + 1)
         wheels.append((side.sign * (side.wheel_offset + yw),
                        -(side.radius - side.wheel.height(yw))))
-    contacts = contact_table(config)
     return Sections(tuple(rails), tuple(wheels), contacts.shift, contacts.column("height"),
                     contacts.column("roll"))
