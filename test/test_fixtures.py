@@ -1,5 +1,6 @@
 """The CLI writes what main wrote before issue 19 (test/fixtures, made by make_fixtures.py
-on 2507d19): JSON and CSV equal to the last printed digit, text equal, exit statuses equal;
+on 2507d19): JSON numbers equal to REL / ABS (the fixtures' machine rounded differently),
+CSV and text equal, exit statuses equal;
 and JSON written then loads with each result's ``from_json`` and writes back unchanged.
 
 The intended differences: a sweep point's ``frequency_hz`` is now read on the analysed
@@ -12,6 +13,7 @@ map's resume key hashes the whole configuration, which gained the ``wheel_rail``
 import contextlib
 import io
 import json
+import math
 import sys
 from pathlib import Path
 
@@ -53,14 +55,67 @@ def _without(data, keys):
     return data
 
 
-def _csv_without(text: str, column: str) -> list[list[str]]:
+REL, ABS = 1e-6, 1e-9  # JSON numbers agree to these: the fixtures were written on another
+# CPU, and the kernels' rounding differs between machines (an AMD EPYC gave periods 1e-12
+# apart, speeds beside a fold 5e-9)
+MULTIPLIER_ABS = 1e-5  # Floquet multipliers, from forward-difference Jacobians: 1.2e-6
+# apart beside a fold on that machine, those at the roundoff level (1e-10) 3e-8
+
+
+def _same(new, old, path="") -> list[str]:
+    """Where ``new`` and ``old`` (JSON values) differ: structure, strings, flags and
+    integers exactly, floats to REL / ABS; the empty list if nowhere.
+    """
+    if isinstance(old, dict) and isinstance(new, dict):
+        if set(new) != set(old):
+            return [f"{path}: keys {sorted(set(new) ^ set(old))}"]
+        return [d for k in old for d in _same(new[k], old[k], f"{path}.{k}")]
+    if isinstance(old, list) and isinstance(new, list):
+        if len(new) != len(old):
+            return [f"{path}: {len(new)} items against {len(old)}"]
+        return [d for k, (a, b) in enumerate(zip(new, old)) for d in _same(a, b, f"{path}[{k}]")]
+    if isinstance(old, float) and isinstance(new, (int, float)) and not isinstance(new, bool):
+        tol = MULTIPLIER_ABS if "multiplier" in path else ABS
+        return [] if math.isclose(new, old, rel_tol=REL, abs_tol=tol) else [
+            f"{path}: {new!r} against {old!r}"]
+    return [] if new == old and type(new) is type(old) else [f"{path}: {new!r} against {old!r}"]
+
+
+def test_the_comparison_sees_a_difference():
+    """``_same`` names a float beyond the tolerance, a flipped flag and a missing key."""
+    old = {"a": [1.0, 2.0], "b": True, "c": "x"}
+    assert _same(old, old) == [] and _same({"a": [1.0, 2.0 + 1e-9], "b": True, "c": "x"},
+                                           old) == []
+    assert _same({"a": [1.0, 2.001], "b": True, "c": "x"}, old) == [".a[1]: 2.001 against 2.0"]
+    assert _same({"a": [1.0, 2.0], "b": False, "c": "x"}, old) == [".b: False against True"]
+    assert _same({"a": [1.0, 2.0], "b": True}, old) == [": keys ['c']"]
+
+
+def _csv_without(text: str, column: str | None) -> list[list[str]]:
     import csv
 
     rows = list(csv.reader(io.StringIO(text)))
-    if column in rows[0]:
+    if column is not None and column in rows[0]:
         k = rows[0].index(column)
         rows = [r[:k] + r[k + 1:] for r in rows]
     return rows
+
+
+def _csv_same(new: list[list[str]], old: list[list[str]]) -> list[str]:
+    """``_same`` for CSV rows: the header exactly, cells that read as numbers as floats
+    (named by their column), others exactly.
+    """
+    if not old or new[:1] != old[:1] or len(new) != len(old):
+        return [f"header or rows: {new[:1]} ({len(new)}) against {old[:1]} ({len(old)})"]
+
+    def cell(text: str):
+        try:
+            return float(text)
+        except ValueError:
+            return text
+    return [d for k, (a, b) in enumerate(zip(new[1:], old[1:]))
+            for name, x, y in zip(old[0], a, b) for d in _same(cell(x), cell(y),
+                                                               f"row {k + 1} {name}")]
 
 
 def _run(case: str, tmp_path: Path) -> tuple[int, str]:
@@ -81,7 +136,7 @@ def test_cli_writes_what_main_wrote(case, tmp_path):
     skip = CHANGED if case == "sweep" else {"request"} if case == "map" else set()
     old_out = (want / "stdout.txt").read_text()
     if "--json" in CASES[case] and "FILE.json" not in CASES[case]:  # JSON on stdout
-        assert json.loads(stdout) == json.loads(old_out)
+        assert _same(json.loads(stdout), json.loads(old_out)) == []
     else:
         assert stdout == old_out
     for name in ("out.json", "out.csv"):
@@ -89,11 +144,10 @@ def test_cli_writes_what_main_wrote(case, tmp_path):
             continue
         new, old = (tmp_path / name).read_text(), (want / name).read_text()
         if name.endswith(".json"):
-            assert _without(json.loads(new), skip) == _without(json.loads(old), skip)
-        elif skip:
-            assert _csv_without(new, "frequency_hz") == _csv_without(old, "frequency_hz")
+            assert _same(_without(json.loads(new), skip), _without(json.loads(old), skip)) == []
         else:
-            assert new == old
+            column = "frequency_hz" if skip else None
+            assert _csv_same(_csv_without(new, column), _csv_without(old, column)) == []
 
 
 def test_map_request_key_changed_by_the_new_sections_only(tmp_path):
@@ -138,10 +192,10 @@ def test_paper_figures_tables_as_main_wrote(tmp_path):
     args = json.loads((HERE / "paper_figures" / "args.json").read_text())
     paper_figures(tmp_path, jobs=1, duration=args["duration"], speeds=args["speeds"])
     old = HERE / "paper_figures"
-    assert json.loads((tmp_path / "critical_speeds.json").read_text()) == json.loads(
-        (old / "critical_speeds.json").read_text())
-    assert _without(json.loads((tmp_path / "sweep.json").read_text()), CHANGED) == _without(
-        json.loads((old / "sweep.json").read_text()), CHANGED)
+    assert _same(json.loads((tmp_path / "critical_speeds.json").read_text()), json.loads(
+        (old / "critical_speeds.json").read_text())) == []
+    assert _same(_without(json.loads((tmp_path / "sweep.json").read_text()), CHANGED),
+                 _without(json.loads((old / "sweep.json").read_text()), CHANGED)) == []
     new_rows = (tmp_path / "critical_speeds.md").read_text().splitlines()
     old_rows = (old / "critical_speeds.md").read_text().splitlines()
     assert new_rows[1:] == old_rows[1:] and new_rows[0] != old_rows[0]
