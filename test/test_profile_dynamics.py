@@ -97,16 +97,82 @@ def test_the_moving_contact_point_of_a_cone_on_knife_edges(monkeypatch, model):
     assert 0.8 < v_fixed - v_moving < 1.6, (v_fixed, v_moving)
     geometry = wheel_rail.kernel_geometry(moving)
     assert geometry.flange == (math.inf, -math.inf)  # a cone has no flange
-    centre = geometry.values.shape[1] // 2
-    y = geometry.y0 + geometry.grid * np.arange(geometry.values.shape[1])
+    centre = geometry.centre
+    y = geometry.shifts
     slopes = np.repeat(geometry.slopes[:, centre:centre + 1], len(y), axis=1)
     tangent = wheel_rail.KernelGeometry(
-        geometry.y0, geometry.grid,
-        geometry.values[:, centre:centre + 1] + slopes * (y - y[centre]), slopes,
-        geometry.flange)
+        y, geometry.values[:, centre:centre + 1] + slopes * (y - y[centre]), slopes,
+        geometry.flange, grid=geometry.grid)
     key = next(k for k, v in wheel_rail._TABLES.items() if v is geometry)
     monkeypatch.setitem(wheel_rail._TABLES, key, tangent)
     assert hopf_speed(moving).speed == pytest.approx(v_moving, rel=1e-6)
+
+
+def _kernel_table_at(config, shifts):
+    """The 2dof's columns RL ... SD of the kernels' table at ``shifts``, as the compiled
+    kernels read them (equations.geometry_at on the packed vector).
+    """
+    from numba import njit
+
+    from hunting_ros.model.equations import geometry_at
+
+    @njit(cache=False)
+    def at(p, ys):
+        out = np.empty((len(ys), 9))
+        for k in range(len(ys)):
+            row = geometry_at(p, ys[k])
+            for j in range(9):
+                out[k, j] = row[j]
+        return out
+    return at(pack(config), np.asarray(shifts, float))
+
+
+def test_the_kernels_meet_each_jump_at_its_located_shift():
+    """S1002/60E1: the contact table's jumps come in symmetric pairs (1e-9 m; the right
+    flange's was found at -6.20001 mm on a second roll solution before, the left at
+    +6.20711); with jump_width 0 the kernels read the rows on either side of each jump
+    exactly, switching between the last double below it and the jump's shift, and every
+    grid row exactly; with the default width (0.1 mm) they pass each jump over the width
+    centred on it, meeting the rows solved there exactly, and hold the flange points at
+    the start of the passage onto the flange.
+    """
+    from hunting_ros.model.geometry import solve
+    from hunting_ros.model.layout import Geom
+
+    exact = load_config(model="2dof", wheel_profile="s1002", rail_profile="60e1",
+                        jump_width=0.0, **PERFECT)
+    contacts = wheel_rail.contact_table(exact)
+    jumps = np.array(contacts.jumps)
+    assert len(jumps) == 6 and np.allclose(jumps, -jumps[::-1], atol=1e-9, rtol=0), jumps
+    geometry = wheel_rail.kernel_geometry(exact)
+    r0 = exact.wheelset.r0
+    points = sorted(contacts.points, key=lambda p: p.shift)
+    for s in jumps[jumps > -0.006]:  # beyond the right flange the flange row is held
+        k = int(np.searchsorted([p.shift for p in points], s))
+        lo, hi = points[k - 1], points[k]  # within JUMP_TOL of s
+        got = _kernel_table_at(exact, [np.nextafter(s, -1.0), s])
+        want = np.array([[p.radius[0] - r0, p.radius[1] - r0] for p in (lo, hi)])
+        left_side = abs(lo.wheel_y[0] - hi.wheel_y[0]) > 1e-3
+        assert abs(want[1, 1 - left_side] - want[0, 1 - left_side]) > 1e-4  # it jumps
+        assert np.abs(got[:, :2] - want).max() < 1e-12, (s, got[:, :2], want)
+    grid = np.linspace(-0.0115, 0.0115, 231)  # rows away from the jumps
+    rows = [p for p in points if any(abs(p.shift - v) < 1e-12 for v in grid)]
+    far = [p for p in rows if min(abs(p.shift - jumps)) > 1e-4 and abs(p.shift) < 0.0062]
+    got = _kernel_table_at(exact, [p.shift for p in far])
+    assert np.abs(got[:, Geom.RL] - [p.radius[0] - r0 for p in far]).max() < 1e-15
+    assert geometry.flange == pytest.approx((jumps[-1], jumps[0]), abs=1e-12)
+
+    smooth = exact.replace(jump_width=1e-4)
+    inputs = contacts.inputs
+    sides = inputs.sides()
+    s = float(jumps[3])  # the tread jump at +0.22 mm
+    ends = [solve(inputs, s + d, sides, 0.0) for d in (-5e-5, 5e-5)]
+    got = _kernel_table_at(smooth, [s - 5e-5, s + 5e-5, s])
+    want = [[p.radius[0] - r0, p.radius[1] - r0] for p in ends]
+    assert np.abs(got[:2, :2] - want).max() < 1e-12, (got[:2, :2], want)
+    assert min(want[0][0], want[1][0]) < got[2, 0] < max(want[0][0], want[1][0])
+    flange = wheel_rail.kernel_geometry(smooth).flange
+    assert flange == pytest.approx((jumps[-1] - 5e-5, jumps[0] + 5e-5), abs=1e-12)
 
 
 @pytest.mark.parametrize("model", ["2dof", "3dof"])
@@ -114,9 +180,10 @@ def test_s1002_on_60e1_hunts_below_its_linear_critical_speed(model):
     """S1002 on 60E1 1:40 (scc): at 0.9 of the linear critical speed a small disturbance
     dies out and a large one settles into hunting on the flanges (a subcritical Hopf
     point: the contact point jumps at 0.22 mm, the equivalent conicity rises with the
-    amplitude); the flange spring takes hold at the profiles' flange points (+-6.2 mm),
-    which the run reaches and is held at. Measured: linear critical speeds 2dof 33.02,
-    3dof 33.31 m/s; amplitudes 6.25 and 6.22 mm.
+    amplitude); the flange spring takes hold at the profiles' flange points (+-6.16 mm,
+    where the table's passage onto the flange begins, jump_width / 2 before the jump at
+    6.207 mm), which the run reaches and is held at. Measured: linear critical speeds 2dof
+    33.02, 3dof 33.31 m/s; amplitudes 6.198 and 6.231 mm.
     """
     config = load_config(model=model, contact="scc", wheel_profile="s1002",
                          rail_profile="60e1", **PERFECT)

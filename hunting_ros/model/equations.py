@@ -123,31 +123,33 @@ def track_at(p, distance):
 
 
 @njit(cache=True, inline="always")
-def _hermite(p, i, j, h00, h10, h01, h11):
-    """A table column between its nodes: value at i, slope at i + N_GEOM, and at j."""
-    return h00 * p[i] + h10 * p[i + N_GEOM] + h01 * p[j] + h11 * p[j + N_GEOM]
-
-
-@njit(cache=True, inline="always")
 def _table_interval(p, y):
-    """Where ``y`` falls in the contact-geometry table at ``p[P.GEOM_OFF]``: the indices
-    i, j of its two nodes' rows, the grid h, the position t in the interval and the cubic
-    Hermite weights of the values and slopes (node by node, the N_GEOM values then the
-    N_GEOM slopes, so an evaluation reads two short runs); beyond the table the end
+    """Where ``y`` falls in the contact-geometry table at ``p[P.GEOM_OFF]``
+    (``wheel_rail.KernelGeometry.packed``): the indices i, j of its two nodes' rows, the
+    interval's width h, the position t in it and the cubic Hermite weights of the values
+    and slopes. The bucket of ``y`` on the uniform lookup grid names the node it starts in;
+    at most a node or two further on (a jump's two nodes) is the interval, so a jump of
+    the geometry is met at its shift exactly, from either side. Beyond the table the end
     interval's cubic goes on (the snapshot's health check stops a run that leaves it).
     """
     n = int(p[P.GEOM_N])
-    h = p[P.GEOM_GRID]
-    u = (y - p[P.GEOM_Y0]) / h
-    k = int(math.floor(u))
+    nb = int(p[P.GEOM_BUCKETS])
+    off = int(p[P.GEOM_OFF])
+    nodes = off + 2 * N_GEOM * n
+    k = int(math.floor((y - p[P.GEOM_Y0]) / p[P.GEOM_GRID]))
     if k < 0:
         k = 0
-    elif k > n - 2:
-        k = n - 2
-    t = u - k
+    elif k > nb - 1:
+        k = nb - 1
+    m = int(p[nodes + n + k])
+    while m < n - 2 and p[nodes + m + 1] <= y:
+        m += 1
+    y0 = p[nodes + m]
+    h = p[nodes + m + 1] - y0
+    t = (y - y0) / h
     t2 = t * t
     t3 = t2 * t
-    i = int(p[P.GEOM_OFF]) + 2 * N_GEOM * k
+    i = off + 2 * N_GEOM * m
     return (i, i + 2 * N_GEOM, h, t, 2 * t3 - 3 * t2 + 1, h * (t3 - 2 * t2 + t),
             3 * t2 - 2 * t3, h * (t3 - t2))
 

@@ -441,7 +441,12 @@ def table(inputs: GeometryInput, shift_max: float = 0.012, count: int = 481) -> 
         def apart(p: ContactPoint, q: ContactPoint) -> float:
             return max(abs(p.wheel_y[k] - q.wheel_y[k]) for k in (0, 1))
         while hi.shift - lo.shift > JUMP_TOL:  # keep the half the contact moves across
-            mid = solve(inputs, 0.5 * (lo.shift + hi.shift), sides, lo.roll)
+            # the roll guessed from the end nearer the centre, the branch the rows were
+            # followed on from there (a flange-side guess can settle on a second rigid
+            # solution with the wheel rolled up its flange: the right flange's jump was
+            # found at -6.20001 mm for S1002/60E1 against +6.20711 on the left)
+            inner = lo if abs(lo.shift) < abs(hi.shift) else hi
+            mid = solve(inputs, 0.5 * (lo.shift + hi.shift), sides, inner.roll)
             if apart(mid, lo) <= apart(mid, hi):
                 lo = mid
             else:

@@ -48,10 +48,11 @@ DERIVED_SLOTS = (
     ("STATIC_SCALE_LOAD", "the W_EXT STATIC_SCALE holds for (any other: computed afresh)"),
     ("SHAPE_UMAX", "sin^2(psi) up to which the shape table holds (0: the formulas)"),
     ("SHAPE_TSCALE", "2 / SHAPE_UMAX: sin^2(psi) to the table's variable t + 1"),
-    ("GEOM_N", "shifts of the contact-geometry table appended after the track table (0: "
-               "the seed's cone formulas)"),
+    ("GEOM_N", "nodes of the contact-geometry table appended after the track table (0: "
+               "the seed's cone formulas); a jump of the geometry is two nodes at one shift"),
     ("GEOM_Y0", "the table's first lateral shift [m]"),
-    ("GEOM_GRID", "distance between the table's shifts [m]"),
+    ("GEOM_GRID", "width of the table's lookup buckets, the rows' spacing [m]"),
+    ("GEOM_BUCKETS", "lookup buckets of the table: for each, the node it starts in"),
     ("GEOM_OFF", "index of the table in the packed vector"),
     ("FLANGE_L", "lateral shift beyond which the flange spring k_r acts on the left "
                  "wheel: delta, or the table's flange point [m]"),
@@ -67,8 +68,9 @@ DERIVED_SLOTS = (
 # slots in schema order (SPEED, W_EXT, M, ..., a choice as its index: MODEL3 = 1 for 3dof,
 # DCC = 1 for dcc), then DERIVED_SLOTS. A track irregularity's table (y_t, dy_t/ds,
 # d2y_t/ds2, TRACK_N samples each, model/track.py) follows at index N_PARAM, then the
-# contact-geometry table (GEOM_N shifts; per shift the values of the columns of Geom, then
-# their slopes d/dy: model/wheel_rail.kernel_geometry) at GEOM_OFF.
+# contact-geometry table at GEOM_OFF (model/wheel_rail.KernelGeometry.packed): per node the
+# values of the columns of Geom, then their slopes d/dy (GEOM_N nodes), then the nodes'
+# shifts, then per lookup bucket the index of the node it starts in (GEOM_BUCKETS).
 P = IntEnum("P", [s.slot for s in packed_slots()] + [name for name, _ in DERIVED_SLOTS],
             module=__name__, qualname="P", start=0)
 

@@ -326,6 +326,10 @@ SCHEMA: tuple[Spec, ...] = (
        "rolling radius of the right wheel at its taping line; 0 = r0", 0.0, 1.0),
     _f("lateral_shift_max", "wheel_rail", 0.012, "m",
        "the contact-geometry table covers lateral shifts of +- this", 0.001, 0.05),
+    _f("jump_width", "wheel_rail", 1e-4, "m",
+       "width over which the dynamics' table passes a jump of the contact point, centred "
+       "on the jump's located shift (0: the jump exactly, met by the stepper as a step of "
+       "the forces; continuation's Newton needs a width, MODEL.md 12)", 0.0, 1e-3),
     _f("profile_smoothing", "wheel_rail", 0.0, "-",
        "smoothing-spline penalty for measured profile files (0: interpolate the points)",
        0.0, 1e3),
@@ -333,8 +337,8 @@ SCHEMA: tuple[Spec, ...] = (
        "what the dynamics take the contact geometry from: seed (the seed's cone formulas, "
        "contact fixed at +-a; cone on knife_edge only), cone_table (the same geometry "
        "tabulated and interpolated as profiles are: the check of the table path), profiles "
-       "(the contact-geometry table of the profiles, contact point moving; 2dof only so "
-       "far); auto = seed for the cone on knife_edge, profiles otherwise (MODEL.md 12)"),
+       "(the contact-geometry table of the profiles, contact point moving); "
+       "auto = seed for the cone on knife_edge, profiles otherwise (MODEL.md 12)"),
     _c("flange_model", "wheel_rail", "auto", ("auto", "clearance", "geometry"),
        "where the flange spring k_r takes hold: clearance (the seed's dead band, "
        "delta) or geometry (the profiles' flange point, where the contact angle "

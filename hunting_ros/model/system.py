@@ -105,7 +105,8 @@ def pack(config: Config) -> np.ndarray:
     delta = config.wheelset.delta
     flange_l, flange_r = geometry.flange if flange == "geometry" else (delta, -delta)
     n_track = 0 if table is None else 3 * len(table.y)
-    n_geom = 0 if geometry is None else geometry.values.size * 2
+    packed = None if geometry is None else geometry.packed()
+    n_geom = 0 if packed is None else len(packed)
     p = np.full(N_PARAM + n_track + n_geom, np.nan)
     flat = to_flat(config)
     for entry in packed_slots():
@@ -126,6 +127,7 @@ def pack(config: Config) -> np.ndarray:
         "GEOM_N": 0.0 if geometry is None else float(geometry.values.shape[1]),
         "GEOM_Y0": 0.0 if geometry is None else geometry.y0,
         "GEOM_GRID": 0.0 if geometry is None else geometry.grid,
+        "GEOM_BUCKETS": 0.0 if geometry is None else float(len(geometry.buckets)),
         "GEOM_OFF": float(N_PARAM + n_track),
         "FLANGE_L": flange_l,
         "FLANGE_R": flange_r,
@@ -146,7 +148,7 @@ def pack(config: Config) -> np.ndarray:
     if table is not None:
         p[N_PARAM:N_PARAM + n_track] = table.packed()
     if geometry is not None:
-        p[N_PARAM + n_track:] = geometry.packed()
+        p[N_PARAM + n_track:] = packed
     unset = [P(i).name for i in np.flatnonzero(np.isnan(p[:N_PARAM]))]
     if unset:
         raise ParameterError(f"packed parameter slots left unset: {', '.join(unset)}")

@@ -13,7 +13,7 @@ from scipy.interpolate import PchipInterpolator
 
 from . import profiles
 from .conicity import Conicity, DeltaR, conicity
-from .geometry import ContactTable, GeometryInput, table
+from .geometry import ContactTable, GeometryInput, solve, table
 from .layout import N_GEOM, Geom
 from .params import Config, ParameterError
 
@@ -180,27 +180,51 @@ def geometry_source(config: Config) -> tuple[str, str]:
 
 @dataclass(frozen=True)
 class KernelGeometry:
-    """The contact-geometry table as the kernels read it: on shifts y0 + k grid (k < n),
-    each column of ``layout.Geom`` as values and slopes d/dy (cubic Hermite between), and
-    the flange points (+-inf: none).
+    """The contact-geometry table as the kernels read it: at nodes of shift ``shifts``
+    (increasing; a jump of the geometry is two nodes at one shift, its two sides), each
+    column of ``layout.Geom`` as values and slopes d/dy, cubic Hermite between nodes; the
+    flange points (+-inf: none). The kernels find a node through buckets of width
+    ``grid`` (``packed``).
     """
 
-    y0: float  # [m]
-    grid: float  # [m]
+    shifts: np.ndarray  # (n,) [m]
     values: np.ndarray  # (N_GEOM, n)
     slopes: np.ndarray  # (N_GEOM, n)
     flange: tuple[float, float] = (math.inf, -math.inf)  # flange points, left and right [m]
     yaw_lift: float = 0.0  # c of the 3dof's yaw lift -c (sec psi - 1) [m] (P.YAW_LIFT)
+    grid: float = 1.0 / (1000 * TABLE_ROWS_PER_MM)  # [m] the lookup buckets' width
+
+    @property
+    def y0(self) -> float:
+        """The first node's shift [m]."""
+        return float(self.shifts[0])
+
+    @property
+    def centre(self) -> int:
+        """The index of the centred node (shift 0)."""
+        return int(np.argmin(np.abs(self.shifts)))
+
+    @property
+    def buckets(self) -> np.ndarray:
+        """For each bucket [y0 + k grid, y0 + (k + 1) grid) the node whose interval holds
+        its start (taken a hair early: the kernel steps on over the nodes at or below y).
+        """
+        count = max(1, int(math.ceil((self.shifts[-1] - self.shifts[0]) / self.grid - 1e-9)))
+        starts = self.shifts[0] + self.grid * np.arange(count) - 1e-9 * self.grid
+        first = np.searchsorted(self.shifts, starts, side="right") - 1
+        return np.clip(first, 0, len(self.shifts) - 2)
 
     def packed(self) -> np.ndarray:
-        """Node by node, the N_GEOM values, then the N_GEOM slopes (``layout.P.GEOM_OFF``;
-        ``equations.geometry_at`` reads them so).
+        """Node by node, the N_GEOM values, then the N_GEOM slopes; then the nodes' shifts;
+        then the buckets' first nodes (``layout.P.GEOM_OFF``; ``equations._table_interval``
+        reads them so).
         """
-        return np.concatenate([self.values, self.slopes]).T.ravel()
+        return np.concatenate([np.concatenate([self.values, self.slopes]).T.ravel(),
+                               self.shifts, self.buckets.astype(float)])
 
     def rolling_radius(self, r0: float) -> float:
         """The centred rolling radius (P.ROLLING_RADIUS): the mean of the centre row's."""
-        k = self.values.shape[1] // 2
+        k = self.centre
         return r0 + 0.5 * float(self.values[Geom.RL][k] + self.values[Geom.RR][k])
 
 
@@ -236,47 +260,134 @@ def cone_table(config: Config) -> KernelGeometry:
                               (Geom.TL, tan_d0 * ones, zeros), (Geom.TR, tan_d0 * ones, zeros),
                               (Geom.Z, cz * y * y, 2.0 * cz * y)):
         values[col], slopes[col] = value, slope
-    return KernelGeometry(float(y[0]), float(y[1] - y[0]), values, slopes,
-                          yaw_lift=lam * a)
+    return KernelGeometry(y, values, slopes, yaw_lift=lam * a, grid=float(y[1] - y[0]))
 
 
-def _profile_columns(config: Config) -> KernelGeometry:
-    """The columns of ``layout.Geom`` from the contact-geometry table of the profiles."""
-    r0 = config.wheelset.r0
-    contacts = contact_table(config)
-    y = _shifts(config)
-    on_grid = {float(p.shift): p for p in contacts.points}
-    rows = [on_grid[float(v)] for v in y]  # the grid rows (a jump adds rows between them)
-    # the flange points: where each wheel's contact angle is steepest (jump rows included).
-    # Beyond them the rigid kinematics lift the wheel up its flange, which a model with
-    # fixed vertical loads cannot carry: the columns hold the flange point's values there
-    # and the flange spring k_r takes hold (MODEL.md 12)
+BREAK_CLEARANCE = 0.5  # a grid row nearer a break than this many grid spacings is left
+# out: the interval beside a break is then 0.05-0.15 mm. With the row 7 um from S1002's
+# flange jump kept (the contact racing up the flange root there), the cubic over those 7 um
+# bent the lift by 4e4 /m and threw the 3dof's normal loads to -37 kN in flange hunting
+
+
+@dataclass(frozen=True)
+class _Node:
+    """A node of the kernels' table: its shift, the contact row the 2dof's columns take
+    there, the row the 3dof's contact points and angles take, and its smooth stretch.
+    """
+
+    shift: float
+    row: object  # geometry.ContactPoint
+    row_3dof: object
+    stretch: int
+    beyond: int = 0  # +1 beyond the left flange point, -1 the right one, 0 between
+
+
+def _flange_points(contacts: ContactTable) -> tuple[tuple[float, float], tuple]:
+    """The flange points (left, right; +-inf: none), where each wheel's contact angle is
+    steepest (at least FLANGE_MIN_ANGLE), the shift of the jump when the contact jumps onto
+    the flange there; and the two contact rows at them.
+    """
     left = max((p for p in contacts.points if p.shift > 0.0), key=lambda p: p.angle[0])
     right = max((p for p in contacts.points if p.shift < 0.0), key=lambda p: p.angle[1])
-    flange = (float(left.shift) if left.angle[0] >= FLANGE_MIN_ANGLE else math.inf,
-              float(right.shift) if right.angle[1] >= FLANGE_MIN_ANGLE else -math.inf)
-    grid_rows = rows
-    rows = [left if v > flange[0] else right if v < flange[1] else row
-            for v, row in zip(y, grid_rows)]
-    # the 3dof's contact points and angles beyond the flange points hold the last tread
-    # contact before the jump onto the flange: with the flange's 70 deg contact and the
-    # wheel's lift and roll held, the 3dof's normal loads are indeterminate (its 3x3
-    # system singular at 67-70 deg, met in flange hunting at 40 m/s); lift and roll are
-    # continuous across the jump, so only the contact point's quantities differ
-    left_tread = max((p for p in contacts.points if p.shift < flange[0]),
-                     key=lambda p: p.shift)
-    right_tread = min((p for p in contacts.points if p.shift > flange[1]),
-                      key=lambda p: p.shift)
-    rows_3dof = [left_tread if v > flange[0] else right_tread if v < flange[1] else row
-                 for v, row in zip(y, grid_rows)]
+
+    def at(p) -> float:
+        return min(contacts.jumps, key=lambda j: abs(j - p.shift), default=p.shift) \
+            if any(abs(j - p.shift) < 1e-6 for j in contacts.jumps) else float(p.shift)
+    flange = (at(left) if left.angle[0] >= FLANGE_MIN_ANGLE else math.inf,
+              at(right) if right.angle[1] >= FLANGE_MIN_ANGLE else -math.inf)
+    return flange, (left, right)
+
+
+def _nodes(contacts: ContactTable, y: np.ndarray, flange: tuple[float, float],
+           flange_rows: tuple, width: float = 0.0) -> list[_Node]:
+    """The table's nodes: the grid rows ``y``, and at every break (a jump of a contact
+    point, a flange point) two nodes, its sides: at its shift (``width`` 0), or the rows
+    solved ``width`` / 2 to either side of it, so the cubic between them passes the jump
+    over ``width`` centred on its located shift, C1 into both sides (grid rows within
+    ``width`` / 2 and BREAK_CLEARANCE of a break are left out). Beyond the flange points the
+    2dof's columns hold the flange point's row (the flange spring k_r takes hold there,
+    MODEL.md 12) and the 3dof's contact points and angles the last tread row before it:
+    with the flange's 70 deg contact and the wheel's lift and roll held, the 3dof's normal
+    loads are indeterminate (its 3x3 system singular at 67-70 deg, met in flange hunting
+    at 40 m/s); lift and roll are continuous across the jump.
+    """
+    points = sorted(contacts.points, key=lambda p: p.shift)
+    shifts = np.array([p.shift for p in points])
+    breaks = sorted(set(contacts.jumps) | {f for f in flange if math.isfinite(f)})
+    sides = []
+    for s in breaks:
+        k = int(np.searchsorted(shifts, s))  # points[k - 1] < s <= points[k]
+        jump = s in contacts.jumps
+        sides.append((points[k - 1] if jump else points[k], points[k]))
+    grid = float(y[1] - y[0])
+    if any(b - a <= width + BREAK_CLEARANCE * grid for a, b in zip(breaks, breaks[1:])):
+        raise ParameterError(f"jump_width {width:g} m: wider than the distance between two "
+                             f"jumps of the contact point (at {[1000 * b for b in breaks]} mm)")
+    on_grid = {float(p.shift): p for p in points}
+    nodes = [(float(v), 0, on_grid[float(v)]) for v in y
+             if all(abs(v - s) > BREAK_CLEARANCE * grid + 0.5 * width for s in breaks)]
+    if width > 0.0:  # the rows a half width to either side, solved (each side's own)
+        solving = contacts.inputs.sides()
+        sides = [tuple(solve(contacts.inputs, s + sign * 0.5 * width, solving, row.roll)
+                       for sign, row in ((-1, pair[0]), (1, pair[1])))
+                 for s, pair in zip(breaks, sides)]
+    nodes += [(float(p.shift) if width > 0.0 else float(s), order, p)
+              for s, pair in zip(breaks, sides) for order, p in ((-1, pair[0]), (1, pair[1]))]
+    nodes.sort(key=lambda n: (n[0], n[1]))
+    tread = [max((p for p in points if p.shift < flange[0]), key=lambda p: p.shift,
+                 default=None),
+             min((p for p in points if p.shift > flange[1]), key=lambda p: p.shift,
+                 default=None)]
+    out, stretch = [], 0
+    for shift, order, row in nodes:
+        if order > 0:
+            stretch += 1  # a break's far side opens the next smooth stretch
+        beyond_left = shift > flange[0] or (shift == flange[0] and order > 0)
+        beyond_right = shift < flange[1] or (shift == flange[1] and order < 0)
+        row_3dof, beyond = row, 0
+        if beyond_left:
+            row, row_3dof, beyond = flange_rows[0], tread[0], 1
+        elif beyond_right:
+            row, row_3dof, beyond = flange_rows[1], tread[1], -1
+        out.append(_Node(shift, row, row_3dof, stretch, beyond))
+    return out
+
+
+def _beyond_flange(nodes: list[_Node], flange: tuple[float, float], values: np.ndarray,
+                   slopes: np.ndarray) -> None:
+    """Roll and lift beyond the flange points go on along the tangent of their tread side
+    of the jump (in ``values`` and ``slopes``): held, they would kink there, and the 3dof's
+    lift acceleration z'' v_y^2 (2400 /m times v_y^2 over a 0.1 mm interval) would throw
+    the normal loads negative; so does a kink of the tangent's (a secant over the last
+    0.1 mm, 0.76 against the 0.53 of the tread's cubic for S1002's roll, bent the lift by
+    5800 /m across a 0.1 mm jump_width: -1.2 kN in flange hunting).
+    """
+    shift = np.array([n.shift for n in nodes])
+    for k, edge in enumerate(flange):
+        if not math.isfinite(edge):
+            continue
+        sign = 1 - 2 * k  # +1: the left flange, beyond it larger shifts
+        beyond = np.array([n.beyond == sign for n in nodes])
+        # the tread side's node at the break: the last one before the far side's
+        tread = int(np.flatnonzero(beyond)[0] - 1 if sign > 0 else np.flatnonzero(beyond)[-1]
+                    + 1)
+        for col in (Geom.PHI, Geom.Z):
+            values[col][beyond] = values[col][tread] + slopes[col][tread] * (
+                shift[beyond] - shift[tread])
+            slopes[col][beyond] = slopes[col][tread]
+
+
+def _columns(contacts: ContactTable, nodes: list[_Node], r0: float) -> np.ndarray:
+    """The values of the columns of ``layout.Geom`` at ``nodes`` (MODEL.md 12)."""
+    rows = [n.row for n in nodes]
     roll = np.array([p.roll for p in rows])
     radius = np.array([p.radius for p in rows])
     angle = np.array([p.angle for p in rows])
     rail_y = np.array([p.rail_y for p in rows])
+    at = np.array([p.shift for p in rows])  # the shift each row was solved at
     t_l, t_r = np.tan(angle[:, 0] + roll), np.tan(angle[:, 1] - roll)
-    at = np.clip(y, *flange[::-1])  # the shift each row was solved at
     lever_l, lever_r = rail_y[:, 0] - at, rail_y[:, 1] + at
-    values = np.zeros((N_GEOM, len(y)))
+    values = np.zeros((N_GEOM, len(nodes)))
     values[Geom.RL] = radius[:, 0] - r0
     values[Geom.RR] = radius[:, 1] - r0
     values[Geom.AL] = lever_l
@@ -289,35 +400,56 @@ def _profile_columns(config: Config) -> KernelGeometry:
     values[Geom.SD] = (np.sin(angle[:, 1]) - np.sin(angle[:, 0])) / (2.0 * r0)
     # the 3dof's: contact points in the wheelset frame, angles there, the lift
     offsets = [side.wheel_offset for side in contacts.inputs.sides()]
-    wheel_y = np.array([p.wheel_y for p in rows_3dof])
-    angle_3dof = np.array([p.angle for p in rows_3dof])
+    wheel_y = np.array([n.row_3dof.wheel_y for n in nodes])
+    angle_3dof = np.array([n.row_3dof.angle for n in nodes])
     values[Geom.EL] = offsets[0] + wheel_y[:, 0]
     values[Geom.ER] = offsets[1] + wheel_y[:, 1]
     values[Geom.TL] = np.tan(angle_3dof[:, 0])
     values[Geom.TR] = np.tan(angle_3dof[:, 1])
-    height = np.array([p.height for p in rows])
-    values[Geom.Z] = height - height[len(y) // 2]  # over the centred height (0 there)
-    # beyond the flange points roll and lift go on at their slopes on the tread side of
-    # the jump: held, they would kink there, and the 3dof's lift acceleration z'' v_y^2
-    # (2400 /m times v_y^2 over the 0.1 mm interval) would throw the normal loads negative
-    for col, of in ((Geom.PHI, lambda p: p.roll), (Geom.Z, lambda p: p.height)):
-        for k, (edge, tread) in enumerate(((flange[0], left_tread), (flange[1], right_tread))):
-            if not math.isfinite(edge):
-                continue
-            inner = [p for p in contacts.points if (p.shift < tread.shift if k == 0 else
-                                                    p.shift > tread.shift)]
-            before = min(inner, key=lambda p: abs(p.shift - (tread.shift - (1 - 2 * k)
-                                                             * 1e-4)))
-            slope = (of(tread) - of(before)) / (tread.shift - before.shift)
-            beyond = (y > edge) if k == 0 else (y < edge)
-            base = of(tread) - (height[len(y) // 2] if col == Geom.Z else 0.0)
-            values[col][beyond] = base + slope * (y[beyond] - tread.shift)
-    # slopes of a monotone cubic (PCHIP): no overshoot where the contact point jumps
-    slopes = np.array([PchipInterpolator(y, v).derivative()(y) for v in values])
-    k = len(y) // 2  # the centre row
-    yaw_lift = 0.25 * (values[Geom.TL][k] + values[Geom.TR][k]) * (values[Geom.EL][k]
-                                                                     + values[Geom.ER][k])
-    return KernelGeometry(float(y[0]), float(y[1] - y[0]), values, slopes, flange, yaw_lift)
+    return values
+
+
+def _stretch_slopes(nodes: list[_Node], values: np.ndarray) -> np.ndarray:
+    """Slopes d/dy of every column at the nodes: a monotone cubic (PCHIP) over each smooth
+    stretch between breaks, no overshoot beside a fast move of the contact point; at a
+    break each side takes its own stretch's.
+    """
+    shift = np.array([n.shift for n in nodes])
+    stretch = np.array([n.stretch for n in nodes])
+    slopes = np.zeros_like(values)
+    for k in np.unique(stretch):
+        part = np.flatnonzero(stretch == k)
+        if len(part) < 2:
+            raise ParameterError("contact-geometry table: a smooth stretch with one node "
+                                 f"at {1000 * shift[part[0]]:.6f} mm (two breaks too close)")
+        slopes[:, part] = PchipInterpolator(shift[part], values[:, part], axis=1
+                                            ).derivative()(shift[part])
+    return slopes
+
+
+def _profile_columns(config: Config) -> KernelGeometry:
+    """The kernels' table of the profiles (MODEL.md 12): the contact-geometry table's grid
+    rows and each of its jumps and flange points as a break (two nodes, one per side), so
+    the dynamics meet a jump at its located shift and smooth functions between.
+    """
+    contacts = contact_table(config)
+    y = _shifts(config)
+    flange, flange_rows = _flange_points(contacts)
+    nodes = _nodes(contacts, y, flange, flange_rows, config.wheel_rail.jump_width)
+    values = _columns(contacts, nodes, config.wheelset.r0)
+    centre = int(np.argmin(np.abs([n.shift for n in nodes])))
+    height = np.array([n.row.height for n in nodes])
+    values[Geom.Z] = height - height[centre]  # over the centred height (0 there)
+    slopes = _stretch_slopes(nodes, values)
+    _beyond_flange(nodes, flange, values, slopes)
+    yaw_lift = 0.25 * (values[Geom.TL][centre] + values[Geom.TR][centre]) * (
+        values[Geom.EL][centre] + values[Geom.ER][centre])
+    # the flange spring and what is called flange contact begin where the table starts
+    # passing onto the flange: jump_width / 2 before the located jump (MODEL.md 12)
+    ramp = 0.5 * config.wheel_rail.jump_width
+    held = (flange[0] - ramp, flange[1] + ramp)
+    return KernelGeometry(np.array([n.shift for n in nodes]), values, slopes, held,
+                          yaw_lift, float(y[1] - y[0]))
 
 
 _TABLES: dict = {}  # geometry key -> KernelGeometry, per process
@@ -373,7 +505,7 @@ def centre_conicity(config: Config) -> float:
     table = kernel_geometry(config)
     if table is None:
         return config.wheelset.lam
-    k = table.values.shape[1] // 2
+    k = table.centre
     return 0.5 * float(table.slopes[Geom.RL][k] - table.slopes[Geom.RR][k])
 
 
