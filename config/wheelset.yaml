@@ -85,7 +85,7 @@
     wheel_radius_left: 0.0               # rolling radius of the left wheel at its taping line; 0 = r0 (with the cone model, whose radii are r0, only 0) [m]
     wheel_radius_right: 0.0              # rolling radius of the right wheel at its taping line; 0 = r0 [m]
     lateral_shift_max: 0.012             # the contact-geometry table covers lateral shifts of +- this [m]
-    jump_width: 0.0001                   # width over which the dynamics' table passes a jump of the contact point, centred on the jump's located shift (0: the jump exactly, met by the stepper as a step of the forces; continuation's Newton needs a width, MODEL.md 12) [m]
+    jump_width: 5.0e-05                  # width over which the dynamics' table passes a jump of the contact point, centred on the jump's located shift (0: the jump exactly, met by the stepper as a step of the forces; continuation's Newton needs a width, MODEL.md 12) [m]
     profile_smoothing: 0.0               # smoothing-spline penalty for measured profile files (0: interpolate the points) [-]
     contact_geometry: auto               # what the dynamics take the contact geometry from: seed (the seed's cone formulas, contact fixed at +-a; cone on knife_edge only), cone_table (the same geometry tabulated and interpolated as profiles are: the check of the table path), profiles (the contact-geometry table of the profiles, contact point moving); auto = seed for the cone on knife_edge, profiles otherwise (MODEL.md 12)
     flange_model: auto                   # where the flange spring k_r takes hold: clearance (the seed's dead band, delta) or geometry (the profiles' flange point, where the contact angle is steepest; a profiles table only); auto = clearance with the seed's cone, geometry with profiles (MODEL.md 12)

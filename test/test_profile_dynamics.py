@@ -132,7 +132,7 @@ def test_the_kernels_meet_each_jump_at_its_located_shift():
     flange's was found at -6.20001 mm on a second roll solution before, the left at
     +6.20711); with jump_width 0 the kernels read the rows on either side of each jump
     exactly, switching between the last double below it and the jump's shift, and every
-    grid row exactly; with the default width (0.1 mm) they pass each jump over the width
+    grid row exactly; with a width of 0.1 mm they pass each jump over the width
     centred on it, meeting the rows solved there exactly, and hold the flange points at
     the start of the passage onto the flange.
     """
@@ -180,10 +180,10 @@ def test_s1002_on_60e1_hunts_below_its_linear_critical_speed(model):
     """S1002 on 60E1 1:40 (scc): at 0.9 of the linear critical speed a small disturbance
     dies out and a large one settles into hunting on the flanges (a subcritical Hopf
     point: the contact point jumps at 0.22 mm, the equivalent conicity rises with the
-    amplitude); the flange spring takes hold at the profiles' flange points (+-6.16 mm,
+    amplitude); the flange spring takes hold at the profiles' flange points (+-6.18 mm,
     where the table's passage onto the flange begins, jump_width / 2 before the jump at
     6.207 mm), which the run reaches and is held at. Measured: linear critical speeds 2dof
-    33.02, 3dof 33.31 m/s; amplitudes 6.198 and 6.231 mm.
+    33.02, 3dof 33.31 m/s; amplitudes 6.207 and 6.235 mm.
     """
     config = load_config(model=model, contact="scc", wheel_profile="s1002",
                          rail_profile="60e1", **PERFECT)

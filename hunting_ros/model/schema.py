@@ -326,7 +326,7 @@ SCHEMA: tuple[Spec, ...] = (
        "rolling radius of the right wheel at its taping line; 0 = r0", 0.0, 1.0),
     _f("lateral_shift_max", "wheel_rail", 0.012, "m",
        "the contact-geometry table covers lateral shifts of +- this", 0.001, 0.05),
-    _f("jump_width", "wheel_rail", 1e-4, "m",
+    _f("jump_width", "wheel_rail", 5e-5, "m",
        "width over which the dynamics' table passes a jump of the contact point, centred "
        "on the jump's located shift (0: the jump exactly, met by the stepper as a step of "
        "the forces; continuation's Newton needs a width, MODEL.md 12)", 0.0, 1e-3),

@@ -215,12 +215,17 @@ class KernelGeometry:
         return np.clip(first, 0, len(self.shifts) - 2)
 
     def packed(self) -> np.ndarray:
-        """Node by node, the N_GEOM values, then the N_GEOM slopes; then the nodes' shifts;
-        then the buckets' first nodes (``layout.P.GEOM_OFF``; ``equations._table_interval``
-        reads them so).
+        """Node by node, the N_GEOM values, then the N_GEOM slopes; then node by node its
+        shift and 1 / the width of its interval (0 for the last; both nodes of an exact
+        jump: never the interval looked up); then the buckets' first nodes
+        (``layout.P.GEOM_OFF``; ``equations._table_interval`` reads them so).
         """
+        widths = np.diff(self.shifts)
+        inverse = np.zeros(len(self.shifts))
+        inverse[:-1] = np.divide(1.0, widths, out=np.zeros_like(widths), where=widths > 0.0)
         return np.concatenate([np.concatenate([self.values, self.slopes]).T.ravel(),
-                               self.shifts, self.buckets.astype(float)])
+                               np.column_stack([self.shifts, inverse]).ravel(),
+                               self.buckets.astype(float)])
 
     def rolling_radius(self, r0: float) -> float:
         """The centred rolling radius (P.ROLLING_RADIUS): the mean of the centre row's."""
