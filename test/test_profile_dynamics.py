@@ -175,6 +175,28 @@ def test_the_kernels_meet_each_jump_at_its_located_shift():
     assert flange == pytest.approx((jumps[-1] - 5e-5, jumps[0] + 5e-5), abs=1e-12)
 
 
+def _still_hunts(config, speed):
+    """From a 6 mm start, 80 s on: hunting above 0.1 mm, the last 2 s at least 0.8 of the
+    amplitude 10 s before (the brute force of MODEL.md 12's table of widths).
+    """
+    run = trace(config.replace(speed=speed), 80.0, 0.005, y0=0.006)
+    late, earlier = np.abs(run.y[-400:]).max(), np.abs(run.y[-2400:-2000]).max()
+    return bool(late > 1e-4 and late > 0.8 * earlier)
+
+
+def test_the_nonlinear_critical_speed_converges_as_the_jump_width_goes_to_zero():
+    """S1002/60E1 2dof SCC: the lowest speed at which a large start still hunts lies at
+    16.60 m/s with the jumps exact, 16.85 with a 0.1 mm width (measured in 0.05 m/s
+    steps): at 16.70 the exact jumps hunt and the 0.1 mm width does not; at 16.40 neither,
+    at 17.00 both.
+    """
+    config = load_config(model="2dof", contact="scc", wheel_profile="s1002",
+                         rail_profile="60e1", **PERFECT)
+    exact, wide = config.replace(jump_width=0.0), config.replace(jump_width=1e-4)
+    assert _still_hunts(exact, 16.7) and not _still_hunts(wide, 16.7)
+    assert not _still_hunts(exact, 16.4) and _still_hunts(wide, 17.0)
+
+
 @pytest.mark.parametrize("model", ["2dof", "3dof"])
 def test_s1002_on_60e1_hunts_below_its_linear_critical_speed(model):
     """S1002 on 60E1 1:40 (scc): at 0.9 of the linear critical speed a small disturbance
