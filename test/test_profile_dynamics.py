@@ -175,6 +175,16 @@ def test_the_kernels_meet_each_jump_at_its_located_shift():
     assert flange == pytest.approx((jumps[-1] - 5e-5, jumps[0] + 5e-5), abs=1e-12)
 
 
+def test_a_jump_width_wider_than_the_jumps_apart_is_refused():
+    """S1002's jumps at +-0.22 mm are 0.44 mm apart: a width of 0.5 mm is refused, naming
+    jump_width, its value and the jumps.
+    """
+    config = load_config(model="2dof", wheel_profile="s1002", rail_profile="60e1",
+                         jump_width=5e-4, **PERFECT)
+    with pytest.raises(ParameterError, match=r"jump_width 0.0005 m.*0.219"):
+        Stepper(config)
+
+
 def _still_hunts(config, speed):
     """From a 6 mm start, 80 s on: hunting above 0.1 mm, the last 2 s at least 0.8 of the
     amplitude 10 s before (the brute force of MODEL.md 12's table of widths).
