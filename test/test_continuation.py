@@ -479,3 +479,30 @@ def test_the_sweeps_floquet_check_tells_a_doubling_from_a_transient(c, verdict):
     _, state = flow.section_values(c, transient=600.0, crossings=2)
     cont = Continuation(None, c, c, flow=flow)
     assert floquet_verdict(cont, state, 5.9, c) == verdict
+
+
+def _cycle(speed: float, stable: bool):
+    from hunting_ros.analysis.results import CyclePoint
+
+    m = np.array([0.5 if stable else 1.5 + 0j])
+    return CyclePoint(speed, 0.5, 2.0, 1e-3, 1e-4, m, 1.0 + 0j)
+
+
+def test_summarise_does_not_take_the_hopf_point_for_the_nonlinear_critical_speed():
+    """A branch that leaves its Hopf point stable (supercritical), turns at a fold above
+    it and runs back unstable until it stops below it (the corrector failed, or the point
+    budget): the nonlinear critical speed is unknown (None), not the Hopf speed; had it
+    turned stable again below the Hopf point, that fold's side counts as before.
+    """
+    from hunting_ros.analysis.results import Branch, SpecialPoint
+
+    hopf = SpecialPoint("hopf", 82.3, 0.5, 0.0)
+    fold = SpecialPoint("fold", 82.5, 0.5, 2e-4)
+    run = (_cycle(82.4, True), _cycle(82.5, True), _cycle(75.0, False), _cycle(66.0, False))
+    stalled = Branch("period 1", 1, True, "point budget used", (hopf, fold), run)
+    summary = summarise([stalled])
+    assert summary["hopf_type"] == "supercritical"
+    assert summary["nonlinear_critical_speed"] is None
+    turned = Branch("period 1", 1, True, "corrector failed at 70.000 m/s", (hopf, fold),
+                    run[:3] + (_cycle(60.0, True), _cycle(70.0, False)))
+    assert summarise([turned])["nonlinear_critical_speed"] == 60.0

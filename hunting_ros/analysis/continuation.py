@@ -324,7 +324,11 @@ def summarise(branches: Sequence[Branch]) -> dict:
     (supercritical), else the fold where an unstable branch turns stable. None when the
     branch leaves the speed range below its Hopf point unstable: a stable cycle may then
     exist below the range (S1002/60E1's 3dof below 15 m/s), and the lowest one found in
-    the range would overstate the speed.
+    the range would overstate the speed; None too when the branch stops (corrector
+    failed, point budget) below its Hopf point unstable without having been stable below
+    it (S1002/60E1 3dof at gauge 1438 mm: supercritical, a fold 0.24 m/s above the Hopf
+    point, then unstable down to 66 m/s where it stalled: "82.30" would have been its
+    Hopf speed).
     """
     main = branches[0]
     hopf = next((s for s in main.specials if s.kind == "hopf"), None)
@@ -341,8 +345,10 @@ def summarise(branches: Sequence[Branch]) -> dict:
         candidates.append(hopf.speed)
     last = main.points[-1] if main.points else None
     if (last is not None and hopf is not None and not last.stable
-            and last.speed < hopf.speed and main.message == "speed range left"):
-        candidates = []  # left the range below unstable: lower than any found (docstring)
+            and last.speed < hopf.speed and (
+                main.message == "speed range left"
+                or not any(p.stable and p.speed < hopf.speed for p in main.points))):
+        candidates = []  # ended below unstable: lower than any found (docstring)
 
     def speeds(kind: str) -> tuple[float, ...]:
         return tuple(round(s.speed, 4) for b in branches for s in b.specials
