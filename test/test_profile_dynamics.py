@@ -537,3 +537,30 @@ def test_the_live_scene_draws_the_profiles_as_the_markers_do():
     plain, _ = WheelsetScene(seed.wheelset.a, seed.wheelset.r0, 1e-4).build(
         0, Stepper(seed).snapshot(), 0.0, 20.0)
     assert b"profiles" not in bytes(plain.encode())
+
+
+@pytest.mark.slow
+def test_paper_figures_run_on_profiles(tmp_path):
+    """`paper_figures` with S1002/60E1 (two speeds, 6 s): every figure and table written,
+    the 12 cases' linear critical speeds those of the profile models (2dof SCC 0 kN 33.02,
+    3dof DCC 0 kN 33.94 m/s, not the cone's 46.26 / 60.90), and at 30 m/s, above the
+    profiles' nonlinear critical speed (16.7 m/s) and below their linear one, the large
+    start of 2dof SCC 0 kN hunts where the small one does not.
+    """
+    import json
+
+    from hunting_ros.analysis.paper import paper_figures
+
+    config = load_config(wheel_profile="s1002", rail_profile="60e1")
+    paper_figures(tmp_path, config=config, duration=6.0, speeds=[20.0, 30.0])
+    assert len(list(tmp_path.glob("fig*.png"))) >= 4
+    table = json.loads((tmp_path / "critical_speeds.json").read_text())
+    by = {(c["model"], c["contact"], c["axle_load_n"]): c for c in table}
+    assert len(by) == 12
+    assert by[("2dof", "scc", 0.0)]["linear_critical_speed_mps"] == pytest.approx(33.02, abs=0.01)
+    assert by[("3dof", "dcc", 0.0)]["linear_critical_speed_mps"] == pytest.approx(33.94, abs=0.01)
+    sweep = json.loads((tmp_path / "sweep.json").read_text())
+    case = next(c for c in sweep if (c["model"], c["contact"], c["axle_load_n"]) ==
+                ("2dof", "scc", 0.0))
+    at = {p["branch"]: p for p in case["points"] if p["speed_mps"] == 30.0}
+    assert at["large"]["hunting"] and not at["small"]["hunting"], at
