@@ -135,18 +135,18 @@ def _table_interval(p, y):
     n = int(p[P.GEOM_N])
     nb = int(p[P.GEOM_BUCKETS])
     off = int(p[P.GEOM_OFF])
-    nodes = off + 2 * N_GEOM * n  # per node: its shift, 1 / its interval's width
-    k = int(math.floor((y - p[P.GEOM_Y0]) * p[P.GEOM_PER_GRID]))
+    nodes = off + 2 * N_GEOM * n  # the nodes' shifts
+    k = int(math.floor((y - p[P.GEOM_Y0]) / p[P.GEOM_GRID]))
     if k < 0:
         k = 0
     elif k > nb - 1:
         k = nb - 1
-    m = int(p[nodes + 2 * n + k])
-    while m < n - 2 and p[nodes + 2 * m + 2] <= y:
+    m = int(p[nodes + n + k])
+    while m < n - 2 and p[nodes + m + 1] <= y:
         m += 1
-    y0 = p[nodes + 2 * m]
-    h = p[nodes + 2 * m + 2] - y0
-    t = (y - y0) * p[nodes + 2 * m + 1]
+    y0 = p[nodes + m]
+    h = p[nodes + m + 1] - y0
+    t = (y - y0) / h
     t2 = t * t
     t3 = t2 * t
     i = off + 2 * N_GEOM * m

@@ -52,7 +52,6 @@ DERIVED_SLOTS = (
                "the seed's cone formulas); a jump of the geometry is two nodes at one shift"),
     ("GEOM_Y0", "the table's first lateral shift [m]"),
     ("GEOM_GRID", "width of the table's lookup buckets, the rows' spacing [m]"),
-    ("GEOM_PER_GRID", "1 / GEOM_GRID [1/m] (a product where the lookup would divide)"),
     ("GEOM_BUCKETS", "lookup buckets of the table: for each, the node it starts in"),
     ("GEOM_OFF", "index of the table in the packed vector"),
     ("FLANGE_L", "lateral shift beyond which the flange spring k_r acts on the left "
@@ -70,9 +69,8 @@ DERIVED_SLOTS = (
 # DCC = 1 for dcc), then DERIVED_SLOTS. A track irregularity's table (y_t, dy_t/ds,
 # d2y_t/ds2, TRACK_N samples each, model/track.py) follows at index N_PARAM, then the
 # contact-geometry table at GEOM_OFF (model/wheel_rail.KernelGeometry.packed): per node the
-# values of the columns of Geom, then their slopes d/dy (GEOM_N nodes), then per node its
-# shift and 1 / the width of its interval, then per lookup bucket the index of the node it
-# starts in (GEOM_BUCKETS).
+# values of the columns of Geom, then their slopes d/dy (GEOM_N nodes), then the nodes'
+# shifts, then per lookup bucket the index of the node it starts in (GEOM_BUCKETS).
 P = IntEnum("P", [s.slot for s in packed_slots()] + [name for name, _ in DERIVED_SLOTS],
             module=__name__, qualname="P", start=0)
 

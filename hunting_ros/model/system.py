@@ -127,7 +127,6 @@ def pack(config: Config) -> np.ndarray:
         "GEOM_N": 0.0 if geometry is None else float(geometry.values.shape[1]),
         "GEOM_Y0": 0.0 if geometry is None else geometry.y0,
         "GEOM_GRID": 0.0 if geometry is None else geometry.grid,
-        "GEOM_PER_GRID": 0.0 if geometry is None else 1.0 / geometry.grid,
         "GEOM_BUCKETS": 0.0 if geometry is None else float(len(geometry.buckets)),
         "GEOM_OFF": float(N_PARAM + n_track),
         "FLANGE_L": flange_l,

@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 from scipy.interpolate import PchipInterpolator
@@ -204,7 +205,7 @@ class KernelGeometry:
         """The index of the centred node (shift 0)."""
         return int(np.argmin(np.abs(self.shifts)))
 
-    @property
+    @cached_property
     def buckets(self) -> np.ndarray:
         """For each bucket [y0 + k grid, y0 + (k + 1) grid) the node whose interval holds
         its start (taken a hair early: the kernel steps on over the nodes at or below y).
@@ -215,17 +216,12 @@ class KernelGeometry:
         return np.clip(first, 0, len(self.shifts) - 2)
 
     def packed(self) -> np.ndarray:
-        """Node by node, the N_GEOM values, then the N_GEOM slopes; then node by node its
-        shift and 1 / the width of its interval (0 for the last; both nodes of an exact
-        jump: never the interval looked up); then the buckets' first nodes
-        (``layout.P.GEOM_OFF``; ``equations._table_interval`` reads them so).
+        """Node by node, the N_GEOM values, then the N_GEOM slopes; then the nodes' shifts;
+        then the buckets' first nodes (``layout.P.GEOM_OFF``; ``equations._table_interval``
+        reads them so).
         """
-        widths = np.diff(self.shifts)
-        inverse = np.zeros(len(self.shifts))
-        inverse[:-1] = np.divide(1.0, widths, out=np.zeros_like(widths), where=widths > 0.0)
         return np.concatenate([np.concatenate([self.values, self.slopes]).T.ravel(),
-                               np.column_stack([self.shifts, inverse]).ravel(),
-                               self.buckets.astype(float)])
+                               self.shifts, self.buckets.astype(float)])
 
     def rolling_radius(self, r0: float) -> float:
         """The centred rolling radius (P.ROLLING_RADIUS): the mean of the centre row's."""
@@ -295,9 +291,8 @@ def _flange_points(contacts: ContactTable) -> tuple[tuple[float, float], tuple]:
     left = max((p for p in contacts.points if p.shift > 0.0), key=lambda p: p.angle[0])
     right = max((p for p in contacts.points if p.shift < 0.0), key=lambda p: p.angle[1])
 
-    def at(p) -> float:
-        return min(contacts.jumps, key=lambda j: abs(j - p.shift), default=p.shift) \
-            if any(abs(j - p.shift) < 1e-6 for j in contacts.jumps) else float(p.shift)
+    def at(p) -> float:  # the jump the row lies on (within 1 um), else its own shift
+        return next((j for j in contacts.jumps if abs(j - p.shift) < 1e-6), float(p.shift))
     flange = (at(left) if left.angle[0] >= FLANGE_MIN_ANGLE else math.inf,
               at(right) if right.angle[1] >= FLANGE_MIN_ANGLE else -math.inf)
     return flange, (left, right)
@@ -373,9 +368,8 @@ def _beyond_flange(nodes: list[_Node], flange: tuple[float, float], values: np.n
             continue
         sign = 1 - 2 * k  # +1: the left flange, beyond it larger shifts
         beyond = np.array([n.beyond == sign for n in nodes])
-        # the tread side's node at the break: the last one before the far side's
-        tread = int(np.flatnonzero(beyond)[0] - 1 if sign > 0 else np.flatnonzero(beyond)[-1]
-                    + 1)
+        held = np.flatnonzero(beyond)
+        tread = held[0] - 1 if sign > 0 else held[-1] + 1  # the break's tread-side node
         for col in (Geom.PHI, Geom.Z):
             values[col][beyond] = values[col][tread] + slopes[col][tread] * (
                 shift[beyond] - shift[tread])
@@ -442,7 +436,8 @@ def _profile_columns(config: Config) -> KernelGeometry:
     flange, flange_rows = _flange_points(contacts)
     nodes = _nodes(contacts, y, flange, flange_rows, config.wheel_rail.jump_width)
     values = _columns(contacts, nodes, config.wheelset.r0)
-    centre = int(np.argmin(np.abs([n.shift for n in nodes])))
+    shifts = np.array([n.shift for n in nodes])
+    centre = int(np.argmin(np.abs(shifts)))
     height = np.array([n.row.height for n in nodes])
     values[Geom.Z] = height - height[centre]  # over the centred height (0 there)
     slopes = _stretch_slopes(nodes, values)
@@ -453,8 +448,7 @@ def _profile_columns(config: Config) -> KernelGeometry:
     # passing onto the flange: jump_width / 2 before the located jump (MODEL.md 12)
     ramp = 0.5 * config.wheel_rail.jump_width
     held = (flange[0] - ramp, flange[1] + ramp)
-    return KernelGeometry(np.array([n.shift for n in nodes]), values, slopes, held,
-                          yaw_lift, float(y[1] - y[0]))
+    return KernelGeometry(shifts, values, slopes, held, yaw_lift, float(y[1] - y[0]))
 
 
 _TABLES: dict = {}  # geometry key -> KernelGeometry, per process
