@@ -23,6 +23,7 @@ from pathlib import Path
 
 import pytest
 from rclpy.parameter_client import AsyncParameterClient
+from rclpy.qos import QoSProfile
 
 from hunting_ros.recording import msgdefs
 from hunting_ros.recording.topics import OUTPUTS
@@ -164,6 +165,16 @@ def _expected_channels() -> dict[str, str]:
             if not t.condition or t.condition == "publish_clock"}
 
 
+def _deep(view: dict, depth: int = 100_000) -> dict:
+    """The subscriber view with a history deep enough to lose nothing while the probe does
+    not spin (starting the Node.js client takes over a second on a loaded machine: 50 Hz
+    against the topics' depth of 10 lost messages the client then had).
+    """
+    return {topic: (cls, QoSProfile(history=qos.history, depth=depth,
+                                    reliability=qos.reliability, durability=qos.durability))
+            for topic, (cls, qos) in view.items()}
+
+
 def test_foxglove_client_gets_every_topic_as_a_ros_subscriber_does(live_node):
     """serverInfo, the channels with their ros2msg schemas, and every message of every
     channel decoded by Foxglove's libraries equal to one the ROS subscriber received; the
@@ -172,7 +183,7 @@ def test_foxglove_client_gets_every_topic_as_a_ros_subscriber_does(live_node):
     url, _port, log = live_node
     expected = _expected_channels()
     with ros_context() as ctx:
-        probe = Probe(ctx, subscriber_view())
+        probe = Probe(ctx, _deep(subscriber_view()))
         ex = make_executor(ctx, probe.node)
         wait_for(ex, lambda: probe.count("lateral_displacement") >= 10,
                  "the node's first messages", 120.0, detail=log)
@@ -218,20 +229,33 @@ def test_foxglove_client_gets_every_topic_as_a_ros_subscriber_does(live_node):
                 s["topics"].get(t, {}).get("count", 0) >= 1 for t in expected))
             final = summary("25 lateral_displacement messages at the client", lambda s:
                             s["topics"]["/lateral_displacement"]["count"] >= 25)
-            n0 = probe.count("lateral_displacement")
-            wait_for(ex, lambda: probe.count("lateral_displacement") >= n0 + 20,
-                     "the ROS subscriber holding what the client got")
+            for topic, entry in final["topics"].items():
+                assert entry["errors"] == 0, (topic, entry.get("error"))
+
+            def missing(topic: str) -> list:
+                """The client's messages on ``topic`` the probe has not (yet) received."""
+                name = topic.lstrip("/") if topic not in ("/clock", "/diagnostics") else topic
+                got = {_canonical(_plain(m)) for m, _ in probe.msgs[name]}
+                return [item["message"] for item in final["topics"][topic]["last"]
+                        if _canonical(item["message"]) not in got]
+
+            checked = [0.0]
+
+            def caught_up() -> bool:
+                """Whether the probe holds them all, looked at every 0.2 s (the check is
+                slow, and the probe takes one message per spin: it may be behind).
+                """
+                if time.monotonic() - checked[0] < 0.2:
+                    return False
+                checked[0] = time.monotonic()
+                return not any(missing(t) for t in final["topics"])
+
+            wait_for(ex, caught_up, "the ROS subscriber holding every message the client got",
+                     30.0, step=0.0, detail=lambda: json.dumps(
+                         {t: [len(missing(t)), len(final["topics"][t]["last"]),
+                              missing(t)[:2]] for t in final["topics"] if missing(t)}))
         finally:
             client.close()
-        for topic, entry in final["topics"].items():
-            assert entry["errors"] == 0, (topic, entry.get("error"))
-            name = topic.lstrip("/") if topic != "/clock" and topic != "/diagnostics" \
-                else topic
-            got = {_canonical(_plain(m)) for m, _ in probe.msgs[name]}
-            missing = [item["message"] for item in entry["last"]
-                       if _canonical(item["message"]) not in got]
-            assert not missing, (topic, len(missing), len(entry["last"]), missing[:3],
-                                 [_plain(m) for m, _ in probe.msgs[name][-3:]])
         # the server's time is /clock's: the last one within a publishing period of it
         clock = probe.last("/clock").clock
         assert final["time"]["count"] > 20
