@@ -89,6 +89,7 @@
     profile_smoothing: 0.0               # smoothing-spline penalty for measured profile files (0: interpolate the points) [-]
     contact_geometry: auto               # what the dynamics take the contact geometry from: seed (the seed's cone formulas, contact fixed at +-a; cone on knife_edge only), cone_table (the same geometry tabulated and interpolated as profiles are: the check of the table path), profiles (the contact-geometry table of the profiles, contact point moving); auto = seed for the cone on knife_edge, profiles otherwise (MODEL.md 12)
     flange_model: auto                   # where the flange spring k_r takes hold: clearance (the seed's dead band, delta) or geometry (the profiles' flange point, where the contact angle is steepest; a profiles table only); auto = clearance with the seed's cone, geometry with profiles (MODEL.md 12)
+    hertz_curvatures: auto               # the curvatures of DCC's Hertz ellipse: seed (the material section's constants, the same for both wheels) or profiles (each wheel's and rail's at its contact point from the contact-geometry table); auto = profiles on a profiles table with a rail profile, seed otherwise (MODEL.md 12.1)
     # --- sim_node settings (the model ignores them) ---
     publish_rate: 100.0                  # output rate in sim time, at most 1/time_step [Hz]
     real_time_factor: 1.0                # sim seconds per wall second; 0 = as fast as possible [-] [run time]

@@ -111,6 +111,21 @@ def hertz_semi_axes(normal_load, yaw, k12, k3, d1, d2, exact):
     return m * scale, n * scale
 
 
+def hertz_k12(e_w: float, nu_w: float, e_r: float, nu_r: float) -> float:
+    """K1 + K2 of wheel and rail steels [1/Pa], seed Eqs. 40-41."""
+    return (1.0 - nu_w ** 2) / (math.pi * e_w) + (1.0 - nu_r ** 2) / (math.pi * e_r)
+
+
+def hertz_curvatures(rolling_w: float, lateral_w: float, rolling_r: float,
+                     lateral_r: float) -> tuple[float, float, float]:
+    """A + B (seed Eq. 42) and the curvature differences d1 = 1/R_w - 1/R'_w, d2 = 1/R_r -
+    1/R'_r of seed Eq. 44 from the principal curvatures of wheel and rail at the contact,
+    along the rolling direction and across it, each positive where its body is convex.
+    """
+    return (0.5 * (rolling_w + lateral_w + rolling_r + lateral_r), rolling_w - lateral_w,
+            rolling_r - lateral_r)
+
+
 @njit(cache=True)
 def hertz_scale(normal_load, k12, k3):
     """[3 pi N (K1 + K2) / (4 K3)]^(1/3) of seed Eqs. 38-39 [m] (a cube root: cheaper
@@ -256,3 +271,26 @@ def shape_table(k3: float, d1: float, d2: float, shear: float,
                 return u_max, coef, worst
         u_max *= 0.5
     return 0.0, np.zeros(SHAPE_SIZE), worst
+
+
+# --- DCC on profiles: each wheel's ellipse from the curvatures at its contact (MODEL.md 12.1)
+
+@njit(cache=True)
+def oriented_coefficients(k12, k3, d1, d2, shear, exact):
+    """H11, H12, H22, H33, H_a, H_b of one contact at psi = 0 such that at a normal load N
+    its creep coefficients are f11 = H11 N^(2/3), f12 = H12 N, f22 = H22 N^(4/3), f33 = H33
+    N^(2/3) and its semi-axes a = H_a N^(1/3) (rolling), b = H_b N^(1/3) (across): seed
+    Eqs. 32-47 with the ellipse's major axis where the smaller relative curvature lies.
+    Across the rail when the rolling direction is the more curved (d1 + d2 > 0: a conformal
+    tread contact, wider than long), where the seed's always has it along; b/a then exceeds
+    1 and seed Table 1's fits are evaluated beyond their range (MODEL.md 12.1 checks them
+    against Kalker's table there).
+    """
+    m, n = hertz_shape_cos2(1.0, k3, d1, d2, exact)
+    m_a, m_b = (n, m) if d1 + d2 > 0.0 else (m, n)
+    c11, c22, c23, c33 = kalker_coefficients(m_b / m_a)
+    mn = m * n
+    q = hertz_scale(1.0, k12, k3)  # the Hertz scale at N = 1 N: s = q N^(1/3)
+    q2 = q * q
+    return (shear * mn * c22 * q2, shear * mn * math.sqrt(mn) * c23 * q2 * q,
+            shear * mn * mn * c33 * q2 * q2, shear * mn * c11 * q2, m_a * q, m_b * q)

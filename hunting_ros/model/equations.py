@@ -20,6 +20,7 @@ fixed-point iteration.
 
 import math
 
+import numpy as np
 from numba import njit
 
 from .contact import hertz_scale, shape_factors, shape_series
@@ -77,6 +78,20 @@ def _coefficients(p, dcc, normal_load, shape, static=False):
         scale = hertz_scale(normal_load, p[P.HERTZ_K12], p[P.HERTZ_K3])
     s2 = scale * scale
     return g11 * s2, g12 * s2 * scale, g22 * s2 * s2, g33 * s2, m * scale, n * scale
+
+
+@njit(cache=True, inline="always")
+def _coefficients_at(normal_load, h):
+    """Creep coefficients f11, f12, f22, f33 and semi-axes a, b of one wheel at
+    ``normal_load`` from its table values ``h`` (``_hertz_at``: f = H N^(k/3), MODEL.md
+    12.1).
+    """
+    if normal_load <= 0.0:  # a lifted wheel has no contact patch
+        return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
+    h11, h12, h22, h33, ha, hb = h
+    c = np.cbrt(normal_load)
+    c2 = c * c
+    return h11 * c2, h12 * c2 * c, h22 * c2 * c2, h33 * c2, ha * c, hb * c
 
 
 @njit(cache=True, inline="always")
@@ -174,12 +189,32 @@ def _hermite_rates(p, i, j, h, t):
 
 
 @njit(cache=True, inline="always")
+def _hertz_at(p, iv, base):
+    """One wheel's DCC table values H11, H12, H22, H33, H_a, H_b (``layout.Geom`` from
+    ``base``: HL11 or HR11) in the interval ``iv`` of ``_table_interval``.
+    """
+    i, j, _h, _t, h00, h10, h01, h11 = iv
+    return (_hermite(p, i + base, j + base, h00, h10, h01, h11),
+            _hermite(p, i + base + 1, j + base + 1, h00, h10, h01, h11),
+            _hermite(p, i + base + 2, j + base + 2, h00, h10, h01, h11),
+            _hermite(p, i + base + 3, j + base + 3, h00, h10, h01, h11),
+            _hermite(p, i + base + 4, j + base + 4, h00, h10, h01, h11),
+            _hermite(p, i + base + 5, j + base + 5, h00, h10, h01, h11))
+
+
+@njit(cache=True, inline="always")
 def geometry_at(p, y):
     """The 2dof's contact geometry at the lateral shift ``y`` (relative to the track) from
     the table (MODEL.md 12): the columns RL ... SD of ``layout.Geom`` in order, then
     d phi/dy and d2 phi/dy2.
     """
-    i, j, h, t, h00, h10, h01, h11 = _table_interval(p, y)
+    return _geometry_2dof(p, _table_interval(p, y))
+
+
+@njit(cache=True, inline="always")
+def _geometry_2dof(p, iv):
+    """``geometry_at`` in the interval ``iv`` of ``_table_interval``."""
+    i, j, h, t, h00, h10, h01, h11 = iv
     rl = _hermite(p, i + Geom.RL, j + Geom.RL, h00, h10, h01, h11)
     rr = _hermite(p, i + Geom.RR, j + Geom.RR, h00, h10, h01, h11)
     al = _hermite(p, i + Geom.AL, j + Geom.AL, h00, h10, h01, h11)
@@ -199,7 +234,13 @@ def geometry_3dof_at(p, y):
     r_L - r0, r_R - r0, the contact points' axle coordinates e_L, e_R, tan(gamma_L),
     tan(gamma_R), the roll and the lift with their first and second derivatives d/dy.
     """
-    i, j, h, t, h00, h10, h01, h11 = _table_interval(p, y)
+    return _geometry_3dof(p, _table_interval(p, y))
+
+
+@njit(cache=True, inline="always")
+def _geometry_3dof(p, iv):
+    """``geometry_3dof_at`` in the interval ``iv`` of ``_table_interval``."""
+    i, j, h, t, h00, h10, h01, h11 = iv
     rl = _hermite(p, i + Geom.RL, j + Geom.RL, h00, h10, h01, h11)
     rr = _hermite(p, i + Geom.RR, j + Geom.RR, h00, h10, h01, h11)
     el = _hermite(p, i + Geom.EL, j + Geom.EL, h00, h10, h01, h11)
@@ -237,41 +278,71 @@ def equations_2dof(s, p, out, dcc, want_out):
     normal = 0.0  # seed Eq. 13 with z_ddot = 0, no roll; not needed by the linear SCC rates
     if dcc or law != LINEAR or want_out:
         normal = 0.5 * weight / p[P.COS_DELTA0]
-    # equal loads and one yaw angle: the right wheel's coefficients are the left one's
-    sin2 = math.sin(yaw_r) ** 2 if dcc else 0.0
-    f11, f12, f22, f33, a_ax, b_ax = _coefficients(p, dcc, normal,
-                                                  _shape(p, sin2, 1.0 - 2.0 * sin2, dcc), True)
     spin = p[P.SW_SPIN]
     table = p[P.GEOM_N] > 0.0
+    hertz = dcc and p[P.GEOM_HERTZ] > 0.5  # each wheel's ellipse from the table
+    hl = hr = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    sc = 0.0  # the shared spin's parts cancel between equal wheels
     if table:  # the contact-geometry table (MODEL.md 12): per-wheel radii and levers
-        rl, rr, al, ar, tm, g, phi, c, sd, dphi, ddphi = geometry_at(p, y_r)
+        iv = _table_interval(p, y_r)
+        rl, rr, al, ar, tm, g, phi, c, sd, dphi, ddphi = _geometry_2dof(p, iv)
+        if hertz:  # MODEL.md 12.1: per wheel
+            sc = _hermite(p, iv[0] + Geom.SC, iv[1] + Geom.SC, iv[4], iv[5], iv[6], iv[7])
+            hl = _hertz_at(p, iv, Geom.HL11)
+            hr = _hertz_at(p, iv, Geom.HR11)
     else:  # the seed's cone: contact fixed at +-a (the names as the table's)
         rl, rr, al, ar = lam * y_r, -lam * y_r, a, a
         tm = p[P.SIN_DELTA0] / p[P.COS_DELTA0]
         g = phi = kphi * y_r
         c, sd, dphi, ddphi = r0 + a * lam, 0.0, kphi, 0.0
+    if hertz:  # each wheel at the static load
+        f11, f12, f22, f33, a_ax, b_ax = _coefficients_at(normal, hl)
+        f11r, f12r, f22r, f33r, a_axr, b_axr = _coefficients_at(normal, hr)
+    else:  # equal loads and one yaw angle: the right wheel's are the left one's
+        sin2 = math.sin(yaw_r) ** 2 if dcc else 0.0
+        f11, f12, f22, f33, a_ax, b_ax = _coefficients(
+            p, dcc, normal, _shape(p, sin2, 1.0 - 2.0 * sin2, dcc), True)
+        f11r, f12r, f22r, f33r, a_axr, b_axr = f11, f12, f22, f33, a_ax, b_ax
     # One set of formulas for both: with the seed's values above each is section 5's
     # expression to the bit (xi_xr = xi_x, F_xR = -F_x, -(a F_x - a F_xR) = -2 a F_x), but
     # the normal loads' lateral part, whose product the seed groups otherwise.
     # lateral creepage, seed Eq. 27 linearised; roll rate from seed Eq. 22 when switched on
     roll_gain = 1.0 + p[P.SW_ROLL] * c * dphi
     xi_y = roll_gain * vy_r / speed - yaw_r
-    # per wheel (minus seed Eq. 26 left, Eq. 29 right); the seed's right is the left mirrored
-    xi_x = al * vyaw_r / speed + rl / r0
-    xi_xr = ar * vyaw_r / speed - rr / r0
-    xi_sp = vyaw_r / speed + sd  # seed Eqs. 28, 31; the conicity parts the wheels share cancel
-    fy = -f11 * xi_y - spin * f12 * xi_sp  # seed Eq. 24, per wheel
-    mz = spin * (f12 * xi_y - f22 * xi_sp)  # seed Eq. 25, per wheel
+    # per wheel (minus seed Eq. 26 left, Eq. 29 right); the seed's right is the left mirrored.
+    # The wheelset rolls freely at the centre (spin V / r_bar, r_bar the centred rolling
+    # radius: r0 for the seed's, where this is its expression to the bit): a centred
+    # contact off r0 brakes neither wheel, which with unequal f33 would turn the wheelset
+    rbar = p[P.ROLLING_RADIUS]
+    drbar = rbar - r0
+    xi_x = al * vyaw_r / speed + (rl - drbar) / rbar
+    xi_xr = ar * vyaw_r / speed - (rr - drbar) / rbar
+    # spin creepages, seed Eqs. 28, 31: the part the wheels share with opposite signs, sc,
+    # cancels between equal coefficients (the seed's; 0 then)
+    xi_sp = vyaw_r / speed + sd
+    xi_sl = xi_sp - sc
+    xi_sr = xi_sp + sc
+    fy = -f11 * xi_y - spin * f12 * xi_sl  # seed Eq. 24, left wheel
+    fyr = -f11r * xi_y - spin * f12r * xi_sr  # and right
+    mz = spin * (f12 * xi_y - f22 * xi_sl)  # seed Eq. 25
+    mzr = spin * (f12r * xi_y - f22r * xi_sr)
     fx = f33 * xi_x  # seed Eq. 23 on the left wheel; the right one is opposite
-    fxr = -f33 * xi_xr
-    if law != LINEAR:  # MODEL.md 11: both wheels have the same resultant here
+    fxr = -f33r * xi_xr
+    if law != LINEAR:  # MODEL.md 11: the saturated resultant, per wheel
         k = creep_saturation(law, p[P.MU], normal, fx, fy, p[P.POLACH_KA], p[P.POLACH_KS],
                              p[P.POLACH_A], p[P.POLACH_B],
                              speed * math.sqrt(xi_x * xi_x + xi_y * xi_y))
+        kr = k  # equal wheels: the same resultant
+        if hertz:
+            kr = creep_saturation(law, p[P.MU], normal, fxr, fyr, p[P.POLACH_KA],
+                                  p[P.POLACH_KS], p[P.POLACH_A], p[P.POLACH_B],
+                                  speed * math.sqrt(xi_xr * xi_xr + xi_y * xi_y))
         fx *= k
-        fxr *= k
+        fxr *= kr
         fy *= k
+        fyr *= kr
         mz *= k
+        mzr *= kr
     flange = flange_spring(y_r, p[P.FLANGE_L], p[P.FLANGE_R], p[P.KR])  # seed Eq. 19
     susp_y = -2.0 * (p[P.KY] * y + p[P.CY] * vy)  # seed Eq. 17
     # lateral parts of N_L, N_R (seed Eqs. 5-6); on a table the wheels' vertical loads
@@ -280,25 +351,25 @@ def equations_2dof(s, p, out, dcc, want_out):
         grav_y = -p[P.SW_GRAV] * weight * g
     else:
         grav_y = -p[P.SW_GRAV] * weight * kphi * y_r
-    ay = (2.0 * fy + susp_y + grav_y - flange) / m  # seed Eq. 12
+    ay = (fy + fyr + susp_y + grav_y - flange) / m  # seed Eq. 12
     damper = damper_force(b * vyaw, p[P.C1], p[P.C2], p[P.C3], p[P.C4])  # V_psi = b psi_dot
     gyro = -p[P.SW_GYRO] * p[P.IY] * (speed / r0) * dphi * vy_r
-    myaw = (-(al * fx - ar * fxr) + 2.0 * mz + gyro
+    myaw = (-(al * fx - ar * fxr) + mz + mzr + gyro
             - 2.0 * p[P.KPSI] * b * b * yaw  # seed Eq. 18
             - 2.0 * b * damper)
     # the derivative in State order: x, y, psi, theta, their rates, distance
     ds = (0.0, vy, vyaw, 0.0, 0.0, ay, myaw / p[P.IZ], 0.0, speed)  # seed Eq. 16, phi = 0
     if want_out:
         _write_coefficients(out, 0, f11, f12, f22, f33, a_ax, b_ax)
-        _write_coefficients(out, 1, f11, f12, f22, f33, a_ax, b_ax)
+        _write_coefficients(out, 1, f11r, f12r, f22r, f33r, a_axr, b_axr)
         out[Out.N_L] = normal
         out[Out.N_R] = normal
         out[Out.FX_L] = fx
         out[Out.FY_L] = fy
         out[Out.MZ_L] = mz
         out[Out.FX_R] = fxr
-        out[Out.FY_R] = fy
-        out[Out.MZ_R] = mz
+        out[Out.FY_R] = fyr
+        out[Out.MZ_R] = mzr
         out[Out.FLANGE] = flange
         out[Out.Z] = 0.0
         out[Out.VZ] = 0.0
@@ -312,7 +383,7 @@ def equations_2dof(s, p, out, dcc, want_out):
         # sum Y = m y_dd - susp_y
         half = 0.5 * p[P.SW_GRAV] * weight
         out[Out.Y_L] = fy - half * (tm + g) - (flange if y_r > 0.0 else 0.0)
-        out[Out.Y_R] = fy + half * (tm - g) - (flange if y_r < 0.0 else 0.0)
+        out[Out.Y_R] = fyr + half * (tm - g) - (flange if y_r < 0.0 else 0.0)
         out[Out.Q_L] = 0.5 * weight
         out[Out.Q_R] = 0.5 * weight
         out[Out.TRACK_Y] = yt
@@ -320,7 +391,7 @@ def equations_2dof(s, p, out, dcc, want_out):
         out[Out.YAW_REL] = yaw_r
         out[Out.VY_REL] = vy_r
         out[Out.VYAW_REL] = vyaw_r
-    return ds, f11, f22, f33
+    return ds, max(f11, f11r), max(f22, f22r), max(f33, f33r)
 
 
 @njit(cache=True)
@@ -354,9 +425,15 @@ def equations_3dof(s, p, out, dcc, want_out):
     sd0, cd0 = p[P.SIN_DELTA0], p[P.COS_DELTA0]
     # the contact geometry: roll phi(y) and lift z(y) with their derivatives, rolling radii,
     # the contact points' axle coordinates and the contact angles in the wheelset frame
+    hertz = dcc and p[P.GEOM_HERTZ] > 0.5  # each wheel's ellipse from the table
+    hl = hr = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
     if p[P.GEOM_N] > 0.0:  # the contact-geometry table (MODEL.md 12)
+        iv = _table_interval(p, y_r)
         drl, drr, arm_l, arm_r, tgl, tgr, roll, dphi, ddphi, lift, dz, ddz = \
-            geometry_3dof_at(p, y_r)
+            _geometry_3dof(p, iv)
+        if hertz:  # MODEL.md 12.1
+            hl = _hertz_at(p, iv, Geom.HL11)
+            hr = _hertz_at(p, iv, Geom.HR11)
         r_l = r0 + drl
         r_r = r0 + drr
         cgl = 1.0 / math.sqrt(1.0 + tgl * tgl)
@@ -463,14 +540,22 @@ def equations_3dof(s, p, out, dcc, want_out):
     base4 = -iy * vyaw * vroll * cph - (ix - iz) * vroll * vyaw * cph
     base5 = iz * vyaw * vroll * sph - iy * vroll * (spin_rate + vyaw * sph) \
         + ix * vyaw * vroll * sph  # the gyroscopic terms the seed calls w(...)
-    shape = _shape(p, sy * sy, cy * cy - sy * sy, dcc)
-    # first pass: both wheels at the static split (equal loads, equal coefficients)
-    c_l11, c_l12, c_l22, c_l33, a_l, b_l = _coefficients(p, dcc, n_l, shape, True)
-    c_r11, c_r12, c_r22, c_r33, a_r, b_r = c_l11, c_l12, c_l22, c_l33, a_l, b_l
+    shape = _shape(p, sy * sy, cy * cy - sy * sy, dcc and not hertz)  # the seed's
+    # first pass: both wheels at the static split (equal loads; equal coefficients but on
+    # the profiles' curvatures, each wheel's own)
+    if hertz:
+        c_l11, c_l12, c_l22, c_l33, a_l, b_l = _coefficients_at(n_l, hl)
+        c_r11, c_r12, c_r22, c_r33, a_r, b_r = _coefficients_at(n_r, hr)
+    else:
+        c_l11, c_l12, c_l22, c_l33, a_l, b_l = _coefficients(p, dcc, n_l, shape, True)
+        c_r11, c_r12, c_r22, c_r33, a_r, b_r = c_l11, c_l12, c_l22, c_l33, a_l, b_l
     y_dd = psi_dd = x_dd = theta_dd = 0.0
     fx_l = fy_l = mz_l = fx_r = fy_r = mz_r = 0.0
     for it in range(iterations):
-        if it > 0:  # DCC: the coefficients of the loads just solved for
+        if it > 0 and hertz:  # DCC: the coefficients of the loads just solved for
+            c_l11, c_l12, c_l22, c_l33, a_l, b_l = _coefficients_at(n_l, hl)
+            c_r11, c_r12, c_r22, c_r33, a_r, b_r = _coefficients_at(n_r, hr)
+        elif it > 0:
             c_l11, c_l12, c_l22, c_l33, a_l, b_l = _coefficients(p, dcc, n_l, shape)
             c_r11, c_r12, c_r22, c_r33, a_r, b_r = _coefficients(p, dcc, n_r, shape)
         fx_l = -c_l33 * xi_xl  # seed Eq. 23

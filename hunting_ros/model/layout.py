@@ -54,6 +54,8 @@ DERIVED_SLOTS = (
     ("GEOM_GRID", "width of the table's lookup buckets, the rows' spacing [m]"),
     ("GEOM_BUCKETS", "lookup buckets of the table: for each, the node it starts in"),
     ("GEOM_OFF", "index of the table in the packed vector"),
+    ("GEOM_HERTZ", "1: DCC takes each wheel's Hertz ellipse from the table's HL*/HR* columns "
+                   "(the profiles' curvatures, MODEL.md 12.1); 0: the seed's constants"),
     ("FLANGE_L", "lateral shift beyond which the flange spring k_r acts on the left "
                  "wheel: delta, or the table's flange point [m]"),
     ("FLANGE_R", "and on the right wheel (negative) [m]"),
@@ -97,6 +99,23 @@ class Geom(IntEnum):
     TL = 11  # tan(gamma_L): the left contact angle in the wheelset frame [-]
     TR = 12  # tan(gamma_R) [-]
     Z = 13  # lift z of the axle centre over its centred height (the yaw's part apart) [m]
+    SC = 14  # (sin gamma_L + sin gamma_R) / (2 r0): the spin creepage the wheels share with
+    # opposite signs (cancels between them when their creep coefficients are equal) [1/m]
+    # DCC on profiles (MODEL.md 12.1): per wheel the creep coefficients and semi-axes at a
+    # normal load N are f = H N^(k/3), k = 2, 3, 4, 2 for f11, f12, f22, f33, and 1 for the
+    # semi-axes a, b, from the profiles' curvatures at its contact point (psi = 0)
+    HL11 = 15
+    HL12 = 16
+    HL22 = 17
+    HL33 = 18
+    HLA = 19
+    HLB = 20
+    HR11 = 21
+    HR12 = 22
+    HR22 = 23
+    HR33 = 24
+    HRA = 25
+    HRB = 26
 
 
 N_GEOM = len(Geom)

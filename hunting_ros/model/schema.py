@@ -344,6 +344,11 @@ SCHEMA: tuple[Spec, ...] = (
        "delta) or geometry (the profiles' flange point, where the contact angle "
        "is steepest; a profiles table only); auto = clearance with the seed's cone, "
        "geometry with profiles (MODEL.md 12)"),
+    _c("hertz_curvatures", "wheel_rail", "auto", ("auto", "seed", "profiles"),
+       "the curvatures of DCC's Hertz ellipse: seed (the material section's constants, "
+       "the same for both wheels) or profiles (each wheel's and rail's at its contact "
+       "point from the contact-geometry table); auto = profiles on a profiles table with "
+       "a rail profile, seed otherwise (MODEL.md 12.1)"),
     # --- running safety ---
     _c("y_over_q_criterion", "safety", "en14363", ("en14363", "nadal"),
        "derailment limit of the 2 m sliding mean of Y/Q: en14363 (y_over_q_limit) or "

@@ -15,6 +15,8 @@ from .contact import (
     KALKER_FIT_NU,
     KALKER_FIT_RANGE,
     SHAPE_SIZE,
+    hertz_curvatures,
+    hertz_k12,
     hertz_scale,
     hertz_semi_axes,
     shape_table,
@@ -23,23 +25,23 @@ from .layout import N_PARAM, P
 from .params import Config, ParameterError, to_flat
 from .schema import packed_slots
 from .track import table as track_table
-from .wheel_rail import geometry_source, kernel_geometry
+from .wheel_rail import geometry_source, hertz_source, kernel_geometry
 
 
 def hertz_constants(config: Config) -> tuple[float, float, float, float]:
     """K1 + K2 (seed Eqs. 40-41), A + B (seed Eq. 42), and the curvature differences."""
     mat = config.material
-    k1 = (1.0 - mat.nu_w ** 2) / (math.pi * mat.E_w)  # seed Eq. 40
-    k2 = (1.0 - mat.nu_r ** 2) / (math.pi * mat.E_r)  # seed Eq. 41
-    wheel_rolling = 1.0 / config.wheelset.r0  # wheel rolling radius R_w = r0
-    wheel_transverse = mat.wheel_transverse_curvature
-    rail_rolling = mat.rail_rolling_curvature
-    rail_crown = 1.0 / mat.rail_crown_radius
-    k3 = 0.5 * (wheel_rolling + wheel_transverse + rail_rolling + rail_crown)  # seed Eq. 42
-    return k1 + k2, k3, wheel_rolling - wheel_transverse, rail_rolling - rail_crown
+    k3, d1, d2 = hertz_curvatures(1.0 / config.wheelset.r0,  # wheel rolling radius R_w = r0
+                                  mat.wheel_transverse_curvature, mat.rail_rolling_curvature,
+                                  1.0 / mat.rail_crown_radius)
+    return hertz_k12(mat.E_w, mat.nu_w, mat.E_r, mat.nu_r), k3, d1, d2
 
 
-def _check_contact(config: Config, k12: float, k3: float, d1: float, d2: float) -> None:
+def _check_contact(config: Config, k12: float, k3: float, d1: float, d2: float,
+                   seed_constants: bool = True) -> None:
+    """Refuse DCC where seed Table 1's fits do not hold: Poisson's ratio, and (with the
+    seed's constant curvatures, ``seed_constants``) an ellipse outside their b/a range.
+    """
     if config.options.contact != "dcc":
         return
     nu = config.material.nu
@@ -47,6 +49,8 @@ def _check_contact(config: Config, k12: float, k3: float, d1: float, d2: float) 
         raise ParameterError(
             f"combined Poisson's ratio {nu:.3f} is outside the seed Table 1 fits "
             f"(made for nu = {KALKER_FIT_NU}); use `contact: scc` or steel-like materials")
+    if not seed_constants:  # each contact's own curvatures: MODEL.md 12.1
+        return
     rolling = 1.0 / config.wheelset.r0 + config.material.rail_rolling_curvature
     lateral = config.material.wheel_transverse_curvature + 1.0 / config.material.rail_crown_radius
     if rolling > lateral:
@@ -89,11 +93,13 @@ def pack(config: Config) -> np.ndarray:
     """
     ws = config.wheelset
     k12, k3, d1, d2 = hertz_constants(config)
-    _check_contact(config, k12, k3, d1, d2)
     tr = config.track
     table = track_table(tr.track_irregularity, tr.track_scale, tr.track_seed, tr.track_file,
                         tr.track_min_wavelength, tr.track_max_wavelength)
     geometry = kernel_geometry(config)  # None: the seed's cone formulas
+    hertz = geometry is not None and geometry.hertz  # DCC on the profiles' curvatures
+    hertz_source(config)  # refuses profiles' curvatures where there are none
+    _check_contact(config, k12, k3, d1, d2, not hertz)
     _, flange = geometry_source(config)
     if flange == "geometry" and not math.isfinite(geometry.flange[0] - geometry.flange[1]):
         if config.wheel_rail.flange_model == "geometry":
@@ -129,6 +135,7 @@ def pack(config: Config) -> np.ndarray:
         "GEOM_GRID": 0.0 if geometry is None else geometry.grid,
         "GEOM_BUCKETS": 0.0 if geometry is None else float(len(geometry.buckets)),
         "GEOM_OFF": float(N_PARAM + n_track),
+        "GEOM_HERTZ": 1.0 if hertz else 0.0,
         "FLANGE_L": flange_l,
         "FLANGE_R": flange_r,
         "ROLLING_RADIUS": ws.r0 if geometry is None else geometry.rolling_radius(ws.r0),

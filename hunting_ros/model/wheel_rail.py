@@ -6,7 +6,7 @@ and the EN 15302 Annex E reference combinations (docs/PROFILES.md).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import cached_property
 
 import numpy as np
@@ -14,6 +14,7 @@ from scipy.interpolate import PchipInterpolator
 
 from . import profiles
 from .conicity import Conicity, DeltaR, conicity
+from .contact import hertz_curvatures, hertz_k12, oriented_coefficients
 from .geometry import ContactTable, GeometryInput, solve, table
 from .layout import N_GEOM, Geom
 from .params import Config, ParameterError
@@ -194,6 +195,12 @@ class KernelGeometry:
     flange: tuple[float, float] = (math.inf, -math.inf)  # flange points, left and right [m]
     yaw_lift: float = 0.0  # c of the 3dof's yaw lift -c (sec psi - 1) [m] (P.YAW_LIFT)
     grid: float = 1.0 / (1000 * TABLE_ROWS_PER_MM)  # [m] the lookup buckets' width
+    # at each node, per wheel (left, right) the principal curvatures at its contact (the
+    # 3dof's contact row), convex positive [1/m]: the wheel's along the rolling direction
+    # cos(gamma) / r and across, the rail's across (CURVATURE_ROWS); None: the seed's cone
+    curvatures: np.ndarray | None = None  # (3, 2, n)
+    stretch: np.ndarray | None = None  # (n,) the smooth stretch of each node (PCHIP)
+    hertz: bool = False  # the HL*/HR* columns hold DCC's coefficients (with_hertz)
 
     @property
     def y0(self) -> float:
@@ -257,6 +264,7 @@ def cone_table(config: Config) -> KernelGeometry:
                               (Geom.PHI, kphi * y, kphi * ones),
                               (Geom.C, (r0 + a * lam) * ones, zeros),
                               (Geom.SD, zeros, zeros),
+                              (Geom.SC, math.sin(delta0) / r0 * ones, zeros),
                               (Geom.EL, a - y, -ones), (Geom.ER, a + y, ones),
                               (Geom.TL, tan_d0 * ones, zeros), (Geom.TR, tan_d0 * ones, zeros),
                               (Geom.Z, cz * y * y, 2.0 * cz * y)):
@@ -397,6 +405,7 @@ def _columns(contacts: ContactTable, nodes: list[_Node], r0: float) -> np.ndarra
     values[Geom.C] = (0.5 * (radius[:, 0] + radius[:, 1]) + 0.25 * (lever_l + lever_r)
                       * (np.tan(angle[:, 0]) + np.tan(angle[:, 1])))
     values[Geom.SD] = (np.sin(angle[:, 1]) - np.sin(angle[:, 0])) / (2.0 * r0)
+    values[Geom.SC] = (np.sin(angle[:, 0]) + np.sin(angle[:, 1])) / (2.0 * r0)
     # the 3dof's: contact points in the wheelset frame, angles there, the lift
     offsets = [side.wheel_offset for side in contacts.inputs.sides()]
     wheel_y = np.array([n.row_3dof.wheel_y for n in nodes])
@@ -408,13 +417,11 @@ def _columns(contacts: ContactTable, nodes: list[_Node], r0: float) -> np.ndarra
     return values
 
 
-def _stretch_slopes(nodes: list[_Node], values: np.ndarray) -> np.ndarray:
-    """Slopes d/dy of every column at the nodes: a monotone cubic (PCHIP) over each smooth
-    stretch between breaks, no overshoot beside a fast move of the contact point; at a
-    break each side takes its own stretch's.
+def _stretch_slopes(shift: np.ndarray, stretch: np.ndarray, values: np.ndarray) -> np.ndarray:
+    """Slopes d/dy of every column at the nodes of ``shift``: a monotone cubic (PCHIP) over
+    each smooth ``stretch`` between breaks, no overshoot beside a fast move of the contact
+    point; at a break each side takes its own stretch's.
     """
-    shift = np.array([n.shift for n in nodes])
-    stretch = np.array([n.stretch for n in nodes])
     slopes = np.zeros_like(values)
     for k in np.unique(stretch):
         part = np.flatnonzero(stretch == k)
@@ -440,7 +447,8 @@ def _profile_columns(config: Config) -> KernelGeometry:
     centre = int(np.argmin(np.abs(shifts)))
     height = np.array([n.row.height for n in nodes])
     values[Geom.Z] = height - height[centre]  # over the centred height (0 there)
-    slopes = _stretch_slopes(nodes, values)
+    stretch = np.array([n.stretch for n in nodes])
+    slopes = _stretch_slopes(shifts, stretch, values)
     _beyond_flange(nodes, flange, values, slopes)
     yaw_lift = 0.25 * (values[Geom.TL][centre] + values[Geom.TR][centre]) * (
         values[Geom.EL][centre] + values[Geom.ER][centre])
@@ -448,10 +456,71 @@ def _profile_columns(config: Config) -> KernelGeometry:
     # passing onto the flange: jump_width / 2 before the located jump (MODEL.md 12)
     ramp = 0.5 * config.wheel_rail.jump_width
     held = (flange[0] - ramp, flange[1] + ramp)
-    return KernelGeometry(shifts, values, slopes, held, yaw_lift, float(y[1] - y[0]))
+    return KernelGeometry(shifts, values, slopes, held, yaw_lift, float(y[1] - y[0]),
+                          _curvatures(nodes), stretch)
+
+
+def _curvatures(nodes: list[_Node]) -> np.ndarray:
+    """KernelGeometry.curvatures at ``nodes``: from each node's 3dof row, the contact the
+    3dof's points and angles take (beyond the flange points the last tread contact: the
+    flange's force is the spring k_r, its patch not modelled). The wheel's rolling
+    curvature is cos(gamma) / r (Meusnier: its radius r / cos(gamma) along the contact
+    normal; 1/r0 in the seed's), its lateral one the profile's as the solver reports it
+    (wheel height up, the wheel above: convex where positive), the rail's lateral one the
+    solver's with the sign turned (rail height up, the rail below).
+    """
+    rows = [n.row_3dof for n in nodes]
+    radius = np.array([p.radius for p in rows]).T
+    angle = np.array([p.angle for p in rows]).T
+    return np.stack([np.cos(angle) / radius,
+                     np.array([p.wheel_curvature for p in rows]).T,
+                     -np.array([p.rail_curvature for p in rows]).T])
+
+
+HERTZ_COLUMNS = ((Geom.HL11, Geom.HL12, Geom.HL22, Geom.HL33, Geom.HLA, Geom.HLB),
+                 (Geom.HR11, Geom.HR12, Geom.HR22, Geom.HR33, Geom.HRA, Geom.HRB))
+
+
+def with_hertz(geometry: KernelGeometry, k12: float, shear: float, rail_rolling: float,
+               exact: bool) -> KernelGeometry:
+    """``geometry`` with its HL*/HR* columns filled (MODEL.md 12.1): at each node and for
+    each wheel seed Eqs. 32-47 at psi = 0 on the principal curvatures of its contact
+    (``curvatures``; the rail's along the track ``rail_rolling``), as
+    ``contact.oriented_coefficients``; slopes by PCHIP over each smooth stretch.
+    """
+    values = geometry.values.copy()
+    for side, columns in enumerate(HERTZ_COLUMNS):
+        for k in range(len(geometry.shifts)):
+            rolling_w, lateral_w, lateral_r = geometry.curvatures[:, side, k]
+            k3, d1, d2 = hertz_curvatures(rolling_w, lateral_w, rail_rolling, lateral_r)
+            values[list(columns), k] = oriented_coefficients(k12, k3, d1, d2, shear, exact)
+    hertz = [c for columns in HERTZ_COLUMNS for c in columns]
+    slopes = geometry.slopes.copy()
+    slopes[hertz] = _stretch_slopes(geometry.shifts, geometry.stretch, values[hertz])
+    return replace(geometry, values=values, slopes=slopes, hertz=True)
+
+
+def hertz_source(config: Config) -> str:
+    """Where DCC's Hertz curvatures come from: seed (the material section's constants) or
+    profiles (each contact's, ``with_hertz``).
+
+    :raises ParameterError: profiles asked for where the table has no rail profile
+    """
+    wr = config.wheel_rail
+    source, _ = geometry_source(config)
+    possible = source == "profiles" and wr.rail_profile != "knife_edge"
+    if wr.hertz_curvatures == "auto":
+        return "profiles" if possible else "seed"
+    if wr.hertz_curvatures == "profiles" and not possible:
+        raise ParameterError(
+            f"hertz_curvatures profiles: rail {wr.rail_profile!r} with contact_geometry "
+            f"{wr.contact_geometry} has no curvatures to give (a knife edge, or the seed's "
+            "formulas); use hertz_curvatures seed")
+    return wr.hertz_curvatures
 
 
 _TABLES: dict = {}  # geometry key -> KernelGeometry, per process
+_HERTZ_TABLES: dict = {}  # (geometry key, material, exact) -> KernelGeometry with_hertz
 
 
 def kernel_geometry(config: Config) -> KernelGeometry | None:
@@ -464,7 +533,14 @@ def kernel_geometry(config: Config) -> KernelGeometry | None:
         return None
     if source == "cone_table":
         return cone_table(config)
-    return _kept(_TABLES, _geometry_key(config), lambda: _profile_columns(config))
+    base = _kept(_TABLES, _geometry_key(config), lambda: _profile_columns(config))
+    if config.options.contact != "dcc" or hertz_source(config) != "profiles":
+        return base
+    mat = config.material
+    k12 = hertz_k12(mat.E_w, mat.nu_w, mat.E_r, mat.nu_r)
+    exact = config.options.hertz_method == "exact"
+    return _kept(_HERTZ_TABLES, (_geometry_key(config), mat, exact), lambda: with_hertz(
+        base, k12, mat.G, mat.rail_rolling_curvature, exact))
 
 
 def flange_clearance(config: Config) -> float:
