@@ -173,3 +173,32 @@ def test_hertz_curvatures_profiles_needs_a_rail_profile():
     config = load_config(contact="dcc", hertz_curvatures="profiles")
     with pytest.raises(ParameterError, match="hertz_curvatures profiles.*knife_edge"):
         pack(config)
+
+
+def test_a_nearly_conformal_contact_is_taken_at_the_fits_smallest_angle():
+    """At 1:20 S1002's R13 flange root meets 60E1's R13 gauge corner (-76.97 against 76.95
+    /m across): the Hertz angle falls to 0, outside Hertz's theory and the fits (their m
+    diverges there); the ellipse is taken at HERTZ_THETA_MIN (10 deg, b/a 20.9 at most),
+    every column finite, and the angle's clamp is the formula at 10 deg exactly.
+    """
+    from hunting_ros.model.contact import (
+        HERTZ_THETA_MIN,
+        hertz_m_fit,
+        hertz_n_fit,
+        oriented_coefficients,
+    )
+    from hunting_ros.model.layout import Geom
+
+    config = load_config(contact="dcc", rail_inclination=0.05, **S1002, **PERFECT)
+    geometry = wheel_rail.kernel_geometry(config)
+    assert np.isfinite(geometry.values).all()
+    across = geometry.curvatures[1] + geometry.curvatures[2]
+    assert across.min() < 0.0  # the wheel's fillet a hair tighter than the gauge corner
+    ratio = geometry.values[Geom.HLB] / geometry.values[Geom.HLA]
+    assert ratio.max() == pytest.approx(20.9, abs=0.1)
+    k12 = 2.79e-12
+    # a flange root a hair wider than the gauge corner: 1e-6 /m across, 1.3 along
+    k3, d1, d2 = hertz_curvatures(1.3, -76.97, 0.0, 76.97 + 1e-6)
+    h = oriented_coefficients(k12, k3, d1, d2, 8e10, False)
+    m, n = hertz_m_fit(HERTZ_THETA_MIN), hertz_n_fit(HERTZ_THETA_MIN)
+    assert h[5] / h[4] == pytest.approx(m / n, rel=1e-12)  # major axis across

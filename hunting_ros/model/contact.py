@@ -275,6 +275,12 @@ def shape_table(k3: float, d1: float, d2: float, shear: float,
 
 # --- DCC on profiles: each wheel's ellipse from the curvatures at its contact (MODEL.md 12.1)
 
+HERTZ_THETA_MIN = 10.0  # [deg] the Hertz angle below which the ellipse is taken at it:
+# seed Eqs. 46-47's range (MODEL.md 3.2); below it the contact nears conformal (b/a beyond
+# 20 or 0.05), outside Hertz's half-spaces (met where S1002's R13 flange root meets 60E1's
+# R13 gauge corner at 1:20, MODEL.md 12.1)
+
+
 @njit(cache=True)
 def oriented_coefficients(k12, k3, d1, d2, shear, exact):
     """H11, H12, H22, H33, H_a, H_b of one contact at psi = 0 such that at a normal load N
@@ -284,9 +290,11 @@ def oriented_coefficients(k12, k3, d1, d2, shear, exact):
     Across the rail when the rolling direction is the more curved (d1 + d2 > 0: a conformal
     tread contact, wider than long), where the seed's always has it along; b/a then exceeds
     1 and seed Table 1's fits are evaluated beyond their range (MODEL.md 12.1 checks them
-    against Kalker's table there).
+    against Kalker's table there). A Hertz angle below HERTZ_THETA_MIN (a nearly conformal
+    contact) is taken at it.
     """
-    m, n = hertz_shape_cos2(1.0, k3, d1, d2, exact)
+    theta = max(hertz_theta_deg_cos2(1.0, k3, d1, d2), HERTZ_THETA_MIN)
+    m, n = hertz_mn_exact(theta) if exact else (hertz_m_fit(theta), hertz_n_fit(theta))
     m_a, m_b = (n, m) if d1 + d2 > 0.0 else (m, n)
     c11, c22, c23, c33 = kalker_coefficients(m_b / m_a)
     mn = m * n

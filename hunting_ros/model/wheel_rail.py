@@ -493,7 +493,15 @@ def with_hertz(geometry: KernelGeometry, k12: float, shear: float, rail_rolling:
         for k in range(len(geometry.shifts)):
             rolling_w, lateral_w, lateral_r = geometry.curvatures[:, side, k]
             k3, d1, d2 = hertz_curvatures(rolling_w, lateral_w, rail_rolling, lateral_r)
-            values[list(columns), k] = oriented_coefficients(k12, k3, d1, d2, shear, exact)
+            row = oriented_coefficients(k12, k3, d1, d2, shear, exact) if k3 > 0.0 else ()
+            if not (len(row) == 6 and all(math.isfinite(v) and v > 0.0 for v in row)):
+                raise ParameterError(
+                    f"DCC on the profiles' curvatures: no Hertz contact on the "
+                    f"{('left', 'right')[side]} wheel at a shift of "
+                    f"{1000 * geometry.shifts[k]:.3f} mm (curvatures along {rolling_w:.4g}, "
+                    f"across wheel {lateral_w:.4g}, rail {lateral_r:.4g} 1/m: A + B = "
+                    f"{k3:.4g}); use hertz_curvatures seed")
+            values[list(columns), k] = row
     hertz = [c for columns in HERTZ_COLUMNS for c in columns]
     slopes = geometry.slopes.copy()
     slopes[hertz] = _stretch_slopes(geometry.shifts, geometry.stretch, values[hertz])
