@@ -108,12 +108,14 @@ def test_resim_reproduces_the_run(bag):
 def test_a_run_on_profiles_re_simulates_exactly(tmp_path):
     """A recording on S1002 / 60E1 (3dof DCC, the contact-geometry table) stores its
     profiles with the configuration, and `hunting resim` rebuilds the table from them and
-    reproduces the recorded states exactly.
+    reproduces the recorded states exactly. At 30 m/s (above the linear critical speed,
+    29.73): at 40 m/s the flange hunting lifts a wheel within 2 s (N_R -291 N, MODEL.md
+    12.1) and the node holds the run.
     """
     path = tmp_path / "run"
     with ros_context() as ctx:
         node = SimNode(context=ctx, parameter_overrides=overrides(
-            record=True, record_path=str(path), real_time_factor=0.0, speed=40.0,
+            record=True, record_path=str(path), real_time_factor=0.0, speed=30.0,
             initial_lateral_displacement=0.004, wheel_profile="s1002", rail_profile="60e1"))
         ex = make_executor(ctx, node)
         wait_for(ex, lambda: node.sim_time > 3.0, "3 s of sim time", 120.0)

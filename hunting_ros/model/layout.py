@@ -82,7 +82,8 @@ N_PARAM = len(P)
 class Geom(IntEnum):
     """Columns of the contact-geometry table (MODEL.md 12), each a function of the lateral
     shift y of the wheelset relative to the track: the 2dof reads RL ... SD, the 3dof RL,
-    RR, PHI and EL ... Z.
+    RR, PHI and EL ... Z; under DCC on the profiles' curvatures (P.GEOM_HERTZ) both read
+    HL11 ... HRB, the 2dof SC as well (MODEL.md 12.1).
     """
 
     RL = 0  # r_L - r0: left rolling radius over the nominal [m]
