@@ -3,10 +3,12 @@
 Prints, for 3dof-dcc and 2dof-scc: the achieved factor and the share of overrun ticks at
 factor 1 with 100 Hz and 1 kHz publishing, and the factor reached at factor 0 (as fast as
 possible) with 100 Hz publishing; with ``--profiles`` each case also on S1002 / 60E1 1:40
-(the contact-geometry table, issue 21), in turns with the cone, both at 30 m/s (S1002
-hunts on its tread there; at the cone's 50 m/s it derails and the node holds). In-process node, a
-subscriber on every output topic in the same process. Run: ``source .ci/env && python
-bench/bench_node.py [--seconds S] [--profiles] [--drift 0]``.
+(the contact-geometry table, issue 21), in turns with the cone, both at 25 m/s (S1002
+hunts on its tread there, 3.8 mm; at 30 m/s, above its linear critical speed under DCC,
+its flange hunting lifts a wheel after about 130 s of simulated time and the node holds,
+which an unthrottled run reaches; at the cone's 50 m/s it derails within a second).
+In-process node, a subscriber on every output topic in the same process. Run: ``source
+.ci/env && python bench/bench_node.py [--seconds S] [--profiles] [--drift 0]``.
 """
 
 from __future__ import annotations
@@ -68,7 +70,7 @@ def main() -> None:
     parser.add_argument("--drift", type=float, default=60.0,
                         help="wall seconds of the drift run at factor 1 (0: skip)")
     parser.add_argument("--profiles", action="store_true",
-                        help="each case also on S1002 / 60E1, both at 30 m/s (at 50 m/s "
+                        help="each case also on S1002 / 60E1, both at 25 m/s (at 50 m/s "
                         "S1002 derails within a second: Y/Q above 0.8, the node holds)")
     args = parser.parse_args()
     if args.drift > 0:
@@ -83,7 +85,7 @@ def main() -> None:
         for rate, factor in ((100.0, 1.0), (1000.0, 1.0), (100.0, 0.0)):
             for name, geometry in geometries:  # in turns: the same machine state for both
                 r = run(model, contact, rate, factor, args.seconds, geometry,
-                        30.0 if args.profiles else 50.0)
+                        25.0 if args.profiles else 50.0)
                 target = "max" if factor == 0 else f"{factor:g}"
                 print(f"{model}-{contact:5} {name:6} {rate:7.0f}Hz {target:>7} "
                       f"{r['factor']:9.3f} {r['overrun_pct']:8.2f}% {r['lag_resets']:10d}",
