@@ -81,15 +81,19 @@ def _coefficients(p, dcc, normal_load, shape, static=False):
 
 
 @njit(cache=True, inline="always")
-def _coefficients_at(normal_load, h):
-    """Creep coefficients f11, f12, f22, f33 and semi-axes a, b of one wheel at
-    ``normal_load`` from its table values ``h`` (``_hertz_at``: f = H N^(k/3), MODEL.md
-    12.1).
+def _load_root(normal_load):
+    """N^(1/3) of a wheel's normal load for ``_coefficients_at``; 0 for a lifted wheel
+    (N <= 0: no contact patch, every coefficient 0).
     """
-    if normal_load <= 0.0:  # a lifted wheel has no contact patch
-        return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
+    return np.cbrt(normal_load) if normal_load > 0.0 else 0.0
+
+
+@njit(cache=True, inline="always")
+def _coefficients_at(c, h):
+    """Creep coefficients f11, f12, f22, f33 and semi-axes a, b of one wheel from its table
+    values ``h`` (``_hertz_at``: f = H N^(k/3), MODEL.md 12.1) at c = ``_load_root(N)``.
+    """
     h11, h12, h22, h33, ha, hb = h
-    c = np.cbrt(normal_load)
     c2 = c * c
     return h11 * c2, h12 * c2 * c, h22 * c2 * c2, h33 * c2, ha * c, hb * c
 
@@ -295,9 +299,10 @@ def equations_2dof(s, p, out, dcc, want_out):
         tm = p[P.SIN_DELTA0] / p[P.COS_DELTA0]
         g = phi = kphi * y_r
         c, sd, dphi, ddphi = r0 + a * lam, 0.0, kphi, 0.0
-    if hertz:  # each wheel at the static load
-        f11, f12, f22, f33, a_ax, b_ax = _coefficients_at(normal, hl)
-        f11r, f12r, f22r, f33r, a_axr, b_axr = _coefficients_at(normal, hr)
+    if hertz:  # each wheel at the static load (one for both)
+        root = _load_root(normal)
+        f11, f12, f22, f33, a_ax, b_ax = _coefficients_at(root, hl)
+        f11r, f12r, f22r, f33r, a_axr, b_axr = _coefficients_at(root, hr)
     else:  # equal loads and one yaw angle: the right wheel's are the left one's
         sin2 = math.sin(yaw_r) ** 2 if dcc else 0.0
         f11, f12, f22, f33, a_ax, b_ax = _coefficients(
@@ -543,9 +548,10 @@ def equations_3dof(s, p, out, dcc, want_out):
     shape = _shape(p, sy * sy, cy * cy - sy * sy, dcc and not hertz)  # the seed's
     # first pass: both wheels at the static split (equal loads; equal coefficients but on
     # the profiles' curvatures, each wheel's own)
-    if hertz:
-        c_l11, c_l12, c_l22, c_l33, a_l, b_l = _coefficients_at(n_l, hl)
-        c_r11, c_r12, c_r22, c_r33, a_r, b_r = _coefficients_at(n_r, hr)
+    if hertz:  # the static split: one load root for both
+        root = _load_root(n_l)
+        c_l11, c_l12, c_l22, c_l33, a_l, b_l = _coefficients_at(root, hl)
+        c_r11, c_r12, c_r22, c_r33, a_r, b_r = _coefficients_at(root, hr)
     else:
         c_l11, c_l12, c_l22, c_l33, a_l, b_l = _coefficients(p, dcc, n_l, shape, True)
         c_r11, c_r12, c_r22, c_r33, a_r, b_r = c_l11, c_l12, c_l22, c_l33, a_l, b_l
@@ -553,8 +559,8 @@ def equations_3dof(s, p, out, dcc, want_out):
     fx_l = fy_l = mz_l = fx_r = fy_r = mz_r = 0.0
     for it in range(iterations):
         if it > 0 and hertz:  # DCC: the coefficients of the loads just solved for
-            c_l11, c_l12, c_l22, c_l33, a_l, b_l = _coefficients_at(n_l, hl)
-            c_r11, c_r12, c_r22, c_r33, a_r, b_r = _coefficients_at(n_r, hr)
+            c_l11, c_l12, c_l22, c_l33, a_l, b_l = _coefficients_at(_load_root(n_l), hl)
+            c_r11, c_r12, c_r22, c_r33, a_r, b_r = _coefficients_at(_load_root(n_r), hr)
         elif it > 0:
             c_l11, c_l12, c_l22, c_l33, a_l, b_l = _coefficients(p, dcc, n_l, shape)
             c_r11, c_r12, c_r22, c_r33, a_r, b_r = _coefficients(p, dcc, n_r, shape)

@@ -197,7 +197,7 @@ class KernelGeometry:
     grid: float = 1.0 / (1000 * TABLE_ROWS_PER_MM)  # [m] the lookup buckets' width
     # at each node, per wheel (left, right) the principal curvatures at its contact (the
     # 3dof's contact row), convex positive [1/m]: the wheel's along the rolling direction
-    # cos(gamma) / r and across, the rail's across (CURVATURE_ROWS); None: the seed's cone
+    # cos(gamma) / r and across, the rail's across (``_curvatures``); None: the seed's cone
     curvatures: np.ndarray | None = None  # (3, 2, n)
     stretch: np.ndarray | None = None  # (n,) the smooth stretch of each node (PCHIP)
     hertz: bool = False  # the HL*/HR* columns hold DCC's coefficients (with_hertz)
@@ -493,8 +493,9 @@ def with_hertz(geometry: KernelGeometry, k12: float, shear: float, rail_rolling:
         for k in range(len(geometry.shifts)):
             rolling_w, lateral_w, lateral_r = geometry.curvatures[:, side, k]
             k3, d1, d2 = hertz_curvatures(rolling_w, lateral_w, rail_rolling, lateral_r)
-            row = oriented_coefficients(k12, k3, d1, d2, shear, exact) if k3 > 0.0 else ()
-            if not (len(row) == 6 and all(math.isfinite(v) and v > 0.0 for v in row)):
+            row = oriented_coefficients(k12, k3, d1, d2, shear, exact) if k3 > 0.0 \
+                else (math.nan,)
+            if not all(math.isfinite(v) and v > 0.0 for v in row):
                 raise ParameterError(
                     f"DCC on the profiles' curvatures: no Hertz contact on the "
                     f"{('left', 'right')[side]} wheel at a shift of "
