@@ -209,3 +209,43 @@ def test_the_recordings_criterion_is_the_live_ones_on_the_same_samples():
     assert out["frame_rms_trailing"][-1] == live[-1][1]
     at_speed = [p[0].speed for p in taken]
     assert at_speed[0] == 80.0 and at_speed[-1] == 90.0
+
+
+def test_the_cars_trailing_bogie_frame_imus_read_its_frame():
+    """On the car the plant carries four frame IMUs: the leading bogie's two as on the
+    bogie, then the trailing bogie's, whose lateral reading (gravity's share out) is the
+    rate of its own sensor points' lateral velocity from the state vector's trailing-frame
+    slots (a central difference, to 1e-3 of its amplitude), not the leading frame's.
+    """
+    from hunting_ros.model.vehicles.layout import CarState
+
+    h = 0.3
+    config = from_flat({"model": "car", "track_irregularity": "none", "speed": 90.0,
+                        "initial_lateral_displacement": 0.004, "frame_imu_height": h,
+                        "imu_rate": 1000.0, **QUIET})
+    plant = Plant(config)
+    assert len(plant.frame_imus) == 4
+    assert len({imu.index for imu in plant.frame_imus}) == 4  # each its own noise stream
+    b = config.bogie.semi_wheelbase
+    plant.take_frame_samples()
+    lateral, velocity, leading = [], [], []
+    for _ in range(3000):  # 3 s at 1 kHz
+        plant.advance(plant.imu_every)
+        samples = plant.take_frame_samples()[-1]
+        assert len(samples) == 4
+        s = plant.stepper.state
+        for which, x in ((2, b), (3, -b)):
+            lateral.append(samples[which].linear_acceleration[1]
+                           - 9.81 * math.sin(s[CarState.ROLLF2]))
+            velocity.append(s[CarState.VYF2] + x * s[CarState.VYAWF2]
+                            - h * s[CarState.VROLLF2])
+        leading.append(samples[0].linear_acceleration[1])
+    lateral = np.array(lateral).reshape(-1, 2)
+    velocity = np.array(velocity).reshape(-1, 2)
+    dt = 1.0 / config.sensors.imu_rate
+    difference = (velocity[2:] - velocity[:-2]) / (2.0 * dt)
+    amplitude = np.max(np.abs(lateral))
+    assert amplitude > 0.5  # [m/s^2]: the trailing bogie's frame moves
+    assert np.max(np.abs(difference - lateral[1:-1])) < 1e-3 * amplitude
+    # and it is not the leading frame's reading
+    assert np.max(np.abs(np.array(leading) - lateral[:, 0])) > 0.1 * amplitude

@@ -5,7 +5,7 @@ from pathlib import Path
 
 import pytest
 
-from hunting_ros.recording.topics import BY_NAME, TOPICS, markdown_table
+from hunting_ros.recording.topics import BY_NAME, TOPICS, markdown_table, topic_of
 
 ROOT = Path(__file__).resolve().parents[1]
 DESIGN = ROOT / "docs" / "DESIGN.md"  # a copy of the contract (../shared/DESIGN.md)
@@ -43,8 +43,8 @@ def test_design_table_is_the_topic_table():
             assert words[1] == topic.qos.durability, name
     control = {"cmd/yaw_torque", "cmd/lateral_force", "cmd/step", "actuators/applied",
                "axle_box/imu"}
-    bogie = {t.name for t in TOPICS if t.vehicle == "bogie"}
-    assert {t.name for t in TOPICS} - {r[0] for r in rows} == {"cmd/reset"} | control | bogie
+    vehicles = {t.name for t in TOPICS if t.vehicle}
+    assert {t.name for t in TOPICS} - {r[0] for r in rows} == {"cmd/reset"} | control | vehicles
 
 
 def test_the_bogie_rows_are_the_ones_design_names():
@@ -57,8 +57,9 @@ def test_the_bogie_rows_are_the_ones_design_names():
     for phrase in ("`trailing/`", "`frame/state`", "`frame/imu_leading`",
                    "`frame/imu_trailing`"):
         assert phrase in text
-    bogie = {t.name: t for t in TOPICS if t.vehicle}
-    assert {t.vehicle for t in bogie.values()} == {"bogie"}
+    bogie = {t.name: t for t in TOPICS if t.vehicle == "bogie"}
+    assert all(t.exists_for("bogie") and t.exists_for("car") and not t.exists_for("3dof")
+               for t in bogie.values())
     wheelset_ticks = {t.name for t in TOPICS if t.rate == "tick" and t.direction == "out"
                       and not t.vehicle and t.name != "actuators/applied"}
     assert {n for n in bogie if n.startswith("trailing/")} == {
@@ -70,6 +71,35 @@ def test_the_bogie_rows_are_the_ones_design_names():
     fields = [f for t in TOPICS for f in t.fields]
     assert len(fields) == len(set(fields))  # no two rows fill the same loaded column
     assert "`cmd/yaw_torque` and\n`cmd/lateral_force`" in DESIGN.read_text()
+
+
+def test_the_car_rows_are_its_trailing_bogies_copies_and_the_car_body():
+    """On the car the wheelset's and the bogie's rows carry the leading bogie; the trailing
+    bogie has every one of them under rear_bogie/ (its leading wheelset's, its trailing
+    wheelset's, its frame's, with their frames and loaded fields prefixed), the car body
+    its state; each exists on the car only, and every stamped row names its own frame.
+    """
+    car = {t.name: t for t in TOPICS if t.vehicle == "car"}
+    assert all(t.exists_for("car") and not t.exists_for("bogie") for t in car.values())
+    leading_bogie = [t for t in TOPICS if t.direction == "out" and t.exists_for("bogie")
+                     and t.rate in ("tick", "imu") and t.name != "actuators/applied"
+                     and t.name != "axle_box/imu"]
+    assert set(car) == {"rear_bogie/" + t.name for t in leading_bogie} | {"car_body/state"}
+    for t in leading_bogie:
+        rear = car["rear_bogie/" + t.name]
+        assert (rear.type, rear.rate, rear.labels, rear.layout) == (
+            t.type, t.rate, t.labels, t.layout)
+        assert rear.fields == tuple("rear_" + f for f in t.fields)
+        assert rear.frame == ("rear_" + t.frame if t.frame else "")
+        assert rear.source.split(".")[0] in ("rear", "rear_sample", "rear_trailing",
+                                             "rear_trailing_sample", "rear_frame",
+                                             "rear_frame_sample", "imu"), rear.source
+    assert car["car_body/state"].labels == ("y", "yaw", "roll")
+    frames = [t.frame for t in TOPICS if t.frame]
+    assert len(frames) == len(set(frames))  # no two rows share a frame
+    assert topic_of("/ns/rear_bogie/trailing/wheelset_state") is car[
+        "rear_bogie/trailing/wheelset_state"]
+    assert topic_of("/rear_bogie/yaw_angle") is car["rear_bogie/yaw_angle"]
 
 
 def test_design_copy_is_the_shared_contract():

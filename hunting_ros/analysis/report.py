@@ -379,7 +379,7 @@ def resimulation_text(result) -> str:
             f"largest deviation |y| {result.max_abs_y_deviation:.3g} m, |psi| "
             f"{result.max_abs_yaw_deviation:.3g} rad")
     if result.max_abs_bogie_deviation >= 0.0:
-        text += (f"; trailing wheelset and frame {result.max_abs_bogie_deviation:.3g} "
+        text += (f"; the other wheelsets and bodies {result.max_abs_bogie_deviation:.3g} "
                  "(m or rad)")
     return text
 

@@ -54,7 +54,7 @@ class Resimulation(Record):
     max_abs_y_deviation: float = key("max_abs_y_deviation_m")
     max_abs_yaw_deviation: float = key("max_abs_yaw_deviation_rad")
     commands: int = key("commands", default=0)  # recorded commands replayed
-    # the bogie: the trailing wheelset's y, yaw and the frame's y, yaw, roll [m, rad]
-    # (written only for a bogie recording)
+    # the bogie: the trailing wheelset's y, yaw and the frame's y, yaw, roll [m, rad]; the
+    # car: also its trailing bogie's and car body's (written only for such a recording)
     max_abs_bogie_deviation: float = key("max_abs_bogie_deviation", default=-1.0,
                                          present=lambda r: r.max_abs_bogie_deviation >= 0.0)

@@ -23,13 +23,16 @@ import numpy as np
 from ..model.config.params import Config, ParameterError, from_flat, to_flat
 from ..model.config.schema import BY_NAME
 from ..model.solve.plant import Plant
-from ..model.vehicles.outputs import JOINT_NAMES, bogie_coordinates
+from ..model.vehicles.outputs import JOINT_NAMES, bogie_coordinates, car_coordinates
 from . import RecordingError
 from .reader import BagReader, Decoder
 from .results import Resimulation
 from .topics import FRAME_STATE, SAFETY, STATE, TRAILING_STATE, topic_of
 
 FRAME_IMUS = ("frame/imu_leading", "frame/imu_trailing")
+# the car's trailing bogie and body: each topic's columns of Run.car (outputs.car_coordinates)
+CAR_PARTS = {"rear_bogie/wheelset_state": 2, "rear_bogie/trailing/wheelset_state": 2,
+             "rear_bogie/frame/state": 3, "car_body/state": 3}
 
 _Y, _YAW = JOINT_NAMES.index("y"), JOINT_NAMES.index("yaw")
 
@@ -72,6 +75,9 @@ class Run:
     trailing: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))
     frame: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
     frame_imu: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))
+    # the car (empty otherwise): at each state, the trailing bogie's leading and trailing
+    # wheelsets' y and yaw, its frame's y, yaw, roll, the car body's y, yaw, roll
+    car: np.ndarray = field(default_factory=lambda: np.zeros((0, 10)))
 
     @property
     def y(self) -> np.ndarray:
@@ -111,8 +117,12 @@ def _is_state(topic: str) -> bool:
 
 
 def _bogie_role(topic: str) -> str:
-    """"trailing", "frame", "imu0" / "imu1" (the frame IMUs) or ""."""
+    """"trailing", "frame", "imu0" / "imu1" (the frame IMUs), the car's parts (a
+    ``CAR_PARTS`` name) or "".
+    """
     found = topic_of(topic)
+    if found is not None and found.name in CAR_PARTS:
+        return found.name
     if found is TRAILING_STATE:
         return "trailing"
     if found is FRAME_STATE:
@@ -217,6 +227,7 @@ def load_run(path: str | Path) -> Run:
     decode = Decoder(reader)
     roles: dict[int, tuple] = {}  # channel -> (topic, is state, safety fields, command)
     bogie: dict[str, array] = {"trailing": array("d"), "frame": array("d")}
+    bogie.update({name: array("d") for name in CAR_PARTS})
     imus: list[list[tuple[int, float]]] = [[], []]  # (stamp, lateral) of distinct samples
     for raw in reader.messages(_wanted):
         role = roles.get(raw.channel_id)
@@ -236,7 +247,7 @@ def load_run(path: str | Path) -> Run:
                 samples = imus[int(part[3])]
                 if not samples or stamp > samples[-1][0]:  # a delay's repeats, re-offers
                     samples.append((stamp, float(msg.linear_acceleration.y)))
-            elif part == "trailing":
+            elif part == "trailing" or CAR_PARTS.get(part) == 2:  # a wheelset's state
                 bogie[part].extend((msg.position[_Y], msg.position[_YAW]))
             else:
                 bogie[part].extend(msg.position[:3])
@@ -308,7 +319,16 @@ def load_run(path: str | Path) -> Run:
                {k: np.frombuffer(v) for k, v in safety.items() if k in seen_safety},
                lost, reader.complete, np.frombuffer(stamps, dtype=np.int64),
                np.frombuffer(bogie["trailing"]).reshape(-1, 2),
-               np.frombuffer(bogie["frame"]).reshape(-1, 3), _frame_imu(imus))
+               np.frombuffer(bogie["frame"]).reshape(-1, 3), _frame_imu(imus),
+               _car_columns(bogie))
+
+
+def _car_columns(parts: dict[str, array]) -> np.ndarray:
+    """Run.car from the car's topics' values (empty unless each has the same count)."""
+    blocks = [np.frombuffer(parts[name]).reshape(-1, n) for name, n in CAR_PARTS.items()]
+    if len({len(b) for b in blocks}) != 1:
+        return np.zeros((0, 10))
+    return np.hstack(blocks)
 
 
 def _frame_imu(imus: list[list[tuple[int, float]]]) -> np.ndarray:
@@ -334,6 +354,7 @@ def resimulate(run: Run) -> Resimulation:
     steps, compared = 0, 0
     dev_y = dev_yaw = 0.0
     bogie = len(run.trailing) == len(run.t) and len(run.frame) == len(run.t) and len(run.t)
+    car = bool(bogie) and len(run.car) == len(run.t)
     dev_bogie = 0.0 if bogie else -1.0
     for time_ns, kind, value in run.events:
         target = int(round(time_ns / dt_ns))
@@ -345,7 +366,7 @@ def resimulate(run: Run) -> Resimulation:
             dev_y = max(dev_y, abs(stepper.lateral_displacement - run.y[value]))
             dev_yaw = max(dev_yaw, abs(stepper.yaw_angle - run.yaw[value]))
             if bogie:
-                dev_bogie = max(dev_bogie, _bogie_deviation(stepper, run, value))
+                dev_bogie = max(dev_bogie, _bogie_deviation(stepper, run, value, car))
             compared += 1
         elif kind == "reset":
             plant.reset()
@@ -362,10 +383,14 @@ def resimulate(run: Run) -> Resimulation:
                         float(dev_bogie))
 
 
-def _bogie_deviation(stepper, run: Run, index: int) -> float:
+def _bogie_deviation(stepper, run: Run, index: int, car: bool = False) -> float:
     """The largest |difference| of the trailing wheelset's y, yaw (on the track) and the
-    frame's y, yaw, roll between the stepper now and the recorded state ``index``.
+    frame's y, yaw, roll between the stepper now and the recorded state ``index`` (the
+    ``car``: also its trailing bogie's and car body's, ``outputs.car_coordinates``).
     """
     now = bogie_coordinates(stepper.out)
     recorded = (*run.trailing[index], *run.frame[index])
+    if car:
+        now += car_coordinates(stepper.state, stepper.out)
+        recorded += tuple(run.car[index])
     return max(abs(float(a) - float(b)) for a, b in zip(now, recorded))

@@ -61,7 +61,8 @@ class Topic:
     frame: str = ""  # the header's frame_id (stamped types)
     labels: tuple[str, ...] = ()  # JointState: the joints' names
     layout: tuple[tuple[str, int, int], ...] = ()  # Float64MultiArray: (label, size, stride)
-    vehicle: str = ""  # the model it exists for ("": every model)
+    vehicle: str = ""  # the vehicle it exists for ("": every model; "bogie": the bogie and
+    #                    the car, whose leading bogie it then carries; "car": the car only)
 
     @property
     def short_type(self) -> str:
@@ -69,11 +70,18 @@ class Topic:
         pkg, _, name = self.type.split("/")
         return f"{pkg}/{name}"
 
+    def exists_for(self, model: str) -> bool:
+        """Whether a node of ``model`` has this topic."""
+        return not self.vehicle or model in MODELS_OF[self.vehicle]
+
     def matches(self, recorded: str) -> bool:
         """Whether a recorded (fully qualified) topic name is this topic in any namespace."""
         if self.name.startswith("/"):
             return recorded == self.name
         return recorded == "/" + self.name or recorded.endswith("/" + self.name)
+
+
+MODELS_OF = {"bogie": ("bogie", "car"), "car": ("car",)}  # the models of a row's vehicle
 
 
 def _out(name: str, type_: str, content: str, qos: Qos = RELIABLE_10, **kw) -> Topic:
@@ -187,8 +195,34 @@ BOGIE_TOPICS = tuple(_trailing(_ROWS[name]) for name in _TRAILING_OF) + (
          fields=("frame_rms_leading", "frame_rms_trailing"), source="frame_sample.rms",
          layout=(("frame_rms_leading_trailing", 2, 2),), vehicle="bogie"),
 )
+
+
+# ----- the car (issue 35): the rows above carry its leading bogie; the trailing bogie has
+# the same under rear_bogie/ (its leading wheelset's the wheelset's rows, its trailing
+# wheelset's the trailing/ rows, its frame's), the car body its state -----
+REAR_PREFIX = "rear_bogie/"
+_REAR_SOURCE = {"snap": "rear", "sample": "rear_sample", "trailing": "rear_trailing",
+                "trailing_sample": "rear_trailing_sample", "frame": "rear_frame",
+                "frame_sample": "rear_frame_sample", "imu": "imu"}
+
+
+def _rear(row: Topic) -> Topic:
+    """The car's trailing bogie's copy of a row of its leading bogie."""
+    head, dot, rest = row.source.partition(".")
+    return replace(row, name=REAR_PREFIX + row.name, source=_REAR_SOURCE[head] + dot + rest,
+                   content=f"the car's trailing bogie: {row.content}",
+                   fields=tuple(f"rear_{f}" for f in row.fields),
+                   frame=f"rear_{row.frame}" if row.frame else "", vehicle="car")
+
+
+CAR_TOPICS = tuple(_rear(_ROWS[name]) for name in _TRAILING_OF) + tuple(
+    _rear(row) for row in BOGIE_TOPICS) + (
+    _out("car_body/state", "sensor_msgs/msg/JointState", "stamped; the car body's lateral "
+         "[m], yaw and roll [rad] with velocities and effort (m a, I alpha)",
+         source="body", labels=FRAME_JOINTS, vehicle="car"),
+)
 _at = next(i for i, t in enumerate(TOPICS) if t.name == "wheelset_markers")
-TOPICS = TOPICS[:_at] + BOGIE_TOPICS + TOPICS[_at:]
+TOPICS = TOPICS[:_at] + BOGIE_TOPICS + CAR_TOPICS + TOPICS[_at:]
 BY_NAME = {t.name: t for t in TOPICS}
 OUTPUTS = tuple(t for t in TOPICS if t.direction == "out")
 COMMANDS = {t.command: t for t in TOPICS if t.command}
@@ -213,7 +247,8 @@ def markdown_table() -> str:
     lines = ["| topic | dir | type | QoS | content |", "|---|---|---|---|---|"]
     for t in TOPICS:
         extra = f"; when `{t.condition}` is true" if t.condition else ""
-        extra += f"; `model: {t.vehicle}` only" if t.vehicle else ""
+        models = " or ".join(f"`{m}`" for m in MODELS_OF.get(t.vehicle, ()))
+        extra += f"; `model:` {models} only" if t.vehicle else ""
         lines.append(f"| `{t.name}` | {t.direction} | {t.short_type} | {t.qos.text} | "
                      f"{t.content}{extra} |")
     return "\n".join(lines) + "\n"

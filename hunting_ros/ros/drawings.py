@@ -28,14 +28,16 @@ class Drawings:
             from .scene import WheelsetScene  # the Foxglove SDK's types: only when on
 
             self.scene = WheelsetScene(w.a, w.r0, s.marker_force_scale, sections)
-        if config.options.model == "bogie":  # its trailing wheelset and frame too
+        if config.options.model in ("bogie", "car"):  # its (the car's leading bogie's)
+            #                                           trailing wheelset and frame too
             for drawing in (self.markers, self.scene):
                 if drawing is not None:
                     drawing.add_bogie(config.bogie.semi_wheelbase)
 
     def draw(self, fanout, publisher, live, ns: int, snap: Snapshot, vehicle=None) -> None:
         """Build and send the drawings of ``snap`` at ``ns`` that someone takes
-        (``vehicle``: the bogie's ``messages.BogieInstant``).
+        (``vehicle``: the bogie's ``messages.BogieInstant``, the car's ``CarInstant``: its
+        leading bogie drawn).
         """
         parts = None if vehicle is None else (vehicle[0], vehicle[2])
         if fanout.wanted(publisher):

@@ -56,18 +56,21 @@ class Instant:
     ``applied`` (the actuators', ``outputs.Applied``) and ``imu`` (an :class:`ImuReading`);
     on the bogie (``vehicle`` :class:`BogieInstant`) also ``trailing``, ``trailing_sample``
     (its trailing wheelset's), ``frame`` (``outputs.FrameSnapshot``) and ``frame_sample``
-    (``safety.FrameSample``).
+    (``safety.FrameSample``); on the car (:class:`CarInstant`) these of its leading bogie,
+    the same of its trailing bogie with ``rear`` for ``snap`` and the others prefixed
+    ``rear_``, and ``body`` (the car body's ``outputs.FrameSnapshot``).
     """
 
     __slots__ = ("snap", "sample", "applied", "imu", "trailing", "trailing_sample", "frame",
-                 "frame_sample")
+                 "frame_sample", "rear", "rear_sample", "rear_trailing",
+                 "rear_trailing_sample", "rear_frame", "rear_frame_sample", "body")
 
     def __init__(self, snap: Snapshot | None, sample: SafetySample | None,
                  applied: Applied | None = None, imu=None, vehicle=None) -> None:
         self.snap, self.sample, self.applied, self.imu = snap, sample, applied or NO_FORCE, imu
         if vehicle is not None:
-            (self.trailing, self.trailing_sample, self.frame,
-             self.frame_sample) = vehicle
+            for name, value in zip(self.__slots__[4:], vehicle):
+                setattr(self, name, value)
 
 
 class BogieInstant(tuple):
@@ -76,6 +79,17 @@ class BogieInstant(tuple):
     """
 
     __slots__ = ()
+    model = "bogie"
+
+
+class CarInstant(tuple):
+    """The car's part of an instant: its leading bogie's :class:`BogieInstant` values, then
+    its trailing bogie's (leading wheelset's snapshot and safety sample, trailing
+    wheelset's, frame snapshot, frame criterion sample), then the car body's snapshot.
+    """
+
+    __slots__ = ()
+    model = "car"
 
 
 NO_FORCE = Applied()
@@ -210,7 +224,7 @@ class TickMessages:
                applied: Applied | None = None, vehicle=None) -> list[tuple[str, bytes]]:
         """(topic, CDR bytes) of the ``wanted`` topics of one instant stamped ``ns``, in
         publishing order; nothing is built for the others (``vehicle``: the bogie's
-        :class:`BogieInstant`).
+        :class:`BogieInstant`, the car's :class:`CarInstant`).
         """
         sec, nsec = ns // 1_000_000_000, ns % 1_000_000_000
         instant = Instant(snap, sample, applied, vehicle=vehicle)
@@ -219,9 +233,10 @@ class TickMessages:
 
     def objects(self, snap: Snapshot, sample: SafetySample, at: Time,
                 applied: Applied | None = None, vehicle=None) -> list[tuple[str, object]]:
-        """(topic, message) of one instant, in publishing order, as rclpy objects (the
-        bogie's rows only with a ``vehicle``).
+        """(topic, message) of one instant, in publishing order, as rclpy objects (a
+        vehicle's rows only with its ``vehicle``).
         """
         instant = Instant(snap, sample, applied, vehicle=vehicle)
+        model = getattr(vehicle, "model", "")
         return [(row.name, BUILDERS[row.type][2](row, attrgetter(row.source)(instant), at))
-                for row in self.rows if vehicle is not None or not row.vehicle]
+                for row in self.rows if row.exists_for(model)]

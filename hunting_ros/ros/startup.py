@@ -86,10 +86,10 @@ def banner(config, stepper, steps_per_publish: int, factor: float) -> str:
 
 def outputs(settings, model: str = ""):
     """The output rows of the topic table this node has: a row's ``condition`` true and its
-    ``vehicle`` the node's ``model`` (or every model's).
+    vehicle one the node's ``model`` has (``Topic.exists_for``).
     """
     return [t for t in OUTPUTS if (not t.condition or getattr(settings, t.condition))
-            and (not t.vehicle or t.vehicle == model)]
+            and t.exists_for(model)]
 
 
 def subscribe(node) -> dict:

@@ -112,7 +112,7 @@ class Imu:
         if spec.bias_model not in ("gauss_markov", "random_walk"):
             raise ParameterError(f"`imu_bias_model` must be gauss_markov or random_walk, "
                                  f"got {spec.bias_model!r}")
-        self.spec = spec
+        self.spec, self.index = spec, index
         self._rng = np.random.Generator(np.random.PCG64([spec.seed, index]))
         dt = spec.period
         self._white = np.array([spec.accel.noise_density] * AXES

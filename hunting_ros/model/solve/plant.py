@@ -7,7 +7,8 @@ act through the step, held: the kernels read them from the packed slots ACT_*), 
 IMU takes a sample at each multiple of its period, of the axle box's exact motion at that
 instant (``outputs.axle_box_motion``); on the bogie, so do the frame's two IMUs above the
 wheelsets (``outputs.frame_point_motion`` at x = +-b, z = ``frame_imu_height``; sensor
-indices 1 and 2 of the seed, so each draws its own noise). While both actuators are
+indices 1 and 2 of the seed, so each draws its own noise); on the car, both bogies' frames
+carry them (the trailing bogie's: indices 3 and 4). While both actuators are
 settled (at their commands, or held at their limits) the steps go in one kernel call up to
 the next sample, as a run without actuators does; while either moves, one step per call.
 Everything is
@@ -46,13 +47,15 @@ class Plant:
             raise ParameterError(f"`imu_rate` {self.imu.spec.rate:g} Hz is not a whole number "
                                  f"of time steps of {dt:g} s")
         self.steps = 0  # outer steps since the start (resets keep counting: the IMU does)
-        # the bogie's frame IMUs (leading, trailing) and where they sit on the frame
+        # the bogie frames' IMUs (above the leading, the trailing wheelset; the car: the
+        # leading bogie's, then the trailing bogie's) and where they sit: (x, z, bogie)
         self.frame_imus: list[Imu] = []
-        if config.options.model == "bogie":
+        bogies = {"bogie": (0,), "car": (0, 1)}.get(config.options.model, ())
+        if bogies:
             spec = ImuSpec.of(config)
             b, z = config.bogie.semi_wheelbase, config.sensors.frame_imu_height
-            self.frame_imus = [Imu(spec, 1), Imu(spec, 2)]
-            self._frame_at = ((b, z), (-b, z))
+            self._frame_at = tuple((x, z, bogie) for bogie in bogies for x in (b, -b))
+            self.frame_imus = [Imu(spec, 1 + i) for i in range(len(self._frame_at))]
         self.frame_samples: list[tuple[ImuSample, ...]] = []  # outputs not yet taken
         self.last_sample: ImuSample = self._sample()  # the IMU's first, at step 0
 
@@ -108,12 +111,15 @@ class Plant:
         force, rate = axle_box_motion(s.p, s.state, s.work[0], s.out)
         if self.frame_imus:
             self.frame_samples.append(tuple(
-                imu.measure(*frame_point_motion(s.p, s.out, x, z), speed)
-                for imu, (x, z) in zip(self.frame_imus, self._frame_at)))
+                imu.measure(*frame_point_motion(s.p, s.out, x, z, bogie), speed)
+                for imu, (x, z, bogie) in zip(self.frame_imus, self._frame_at)))
         return self.imu.measure(force, rate, speed)
 
     def take_frame_samples(self) -> list[tuple[ImuSample, ...]]:
-        """The frame IMUs' outputs (leading, trailing) since the last call, oldest first."""
+        """The frame IMUs' outputs since the last call, oldest first: each a tuple of the
+        IMUs in :attr:`frame_imus`' order (leading, trailing; on the car then the trailing
+        bogie's leading, trailing).
+        """
         taken, self.frame_samples = self.frame_samples, []
         return taken
 

@@ -13,7 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..config.packed import P
-from .layout import TRAILING, BogieState, FrameOut, Out, State
+from .layout import TRAILING, TRAILING_BOGIE, BogieState, CarOut, CarState, FrameOut, Out, State
 
 JOINT_NAMES = ("x", "y", "z", "roll", "yaw", "spin")  # generalised coordinates, REP 103
 COEFFICIENT_LABELS = ("f11", "f12", "f22", "f33")
@@ -157,6 +157,18 @@ def trailing_slots(p: np.ndarray) -> WheelsetSlots:
                          2.0 * float(p[P.BG_B]))
 
 
+def rear_bogie_slots(p: np.ndarray) -> tuple[WheelsetSlots, WheelsetSlots]:
+    """The car's trailing bogie's leading and trailing wheelsets (its bogie block at
+    ``layout.TRAILING_BOGIE``; 2 L and 2 L + 2 b behind the car's leading wheelset).
+    """
+    behind = 2.0 * float(p[P.CAR_L])
+    return (WheelsetSlots(int(TRAILING_BOGIE), NONE, NONE, NONE, int(CarState.VY3),
+                          int(CarState.VYAW3), NONE, int(BogieState.DIST), behind),
+            WheelsetSlots(int(TRAILING_BOGIE + TRAILING), NONE, NONE, NONE,
+                          int(CarState.VY4), int(CarState.VYAW4), NONE,
+                          int(BogieState.DIST), behind + 2.0 * float(p[P.BG_B])))
+
+
 def _table_limit(p) -> float:
     """The largest |y - y_t| the contact-geometry table covers (inf: the seed's formulas)."""
     return -float(p[_P_GEOM_Y0]) if p[_P_GEOM_N] > 0.0 else math.inf
@@ -258,14 +270,32 @@ class FrameSnapshot:
     effort: tuple[float, float, float]  # m a, I_z yaw accel., I_x roll accel. [N, N m, N m]
 
 
-def frame_snapshot(p: np.ndarray, out: np.ndarray) -> FrameSnapshot:
-    """The frame's state and accelerations of one bogie evaluation."""
+BOGIE_BLOCKS = (0, int(TRAILING_BOGIE))  # where a vehicle's bogie's outputs start: the
+#                                        bogie's (the car's leading), the car's trailing
+
+
+def frame_snapshot(p: np.ndarray, out: np.ndarray, bogie: int = 0) -> FrameSnapshot:
+    """The frame's state and accelerations of one bogie evaluation (``bogie``: 0 the bogie,
+    or the car's leading one; 1 the car's trailing one).
+    """
     o = out.tolist()
-    acc = (o[FrameOut.AY], o[FrameOut.AYAW], o[FrameOut.AROLL])
-    return FrameSnapshot((o[FrameOut.Y], o[FrameOut.YAW], o[FrameOut.ROLL]),
-                         (o[FrameOut.VY], o[FrameOut.VYAW], o[FrameOut.VROLL]), acc,
-                         (float(p[P.BG_MF]) * acc[0], float(p[P.BG_IFZ]) * acc[1],
-                          float(p[P.BG_IFX]) * acc[2]))
+    offset = BOGIE_BLOCKS[bogie]
+    y = FrameOut.Y + offset
+    return _rigid(o, y, FrameOut.AY + offset, (float(p[P.BG_MF]), float(p[P.BG_IFZ]),
+                                              float(p[P.BG_IFX])))
+
+
+def body_snapshot(p: np.ndarray, out: np.ndarray) -> FrameSnapshot:
+    """The car body's state and accelerations (``layout.CarOut``) of one car evaluation."""
+    return _rigid(out.tolist(), int(CarOut.Y), int(CarOut.AY),
+                  (float(p[P.CAR_MC]), float(p[P.CAR_ICZ]), float(p[P.CAR_ICX])))
+
+
+def _rigid(o: list, y: int, ay: int, inertia: tuple[float, float, float]) -> FrameSnapshot:
+    """Lateral, yaw, roll at ``y``.. (positions then rates), accelerations at ``ay``.."""
+    acc = (o[ay], o[ay + 1], o[ay + 2])
+    return FrameSnapshot((o[y], o[y + 1], o[y + 2]), (o[y + 3], o[y + 4], o[y + 5]), acc,
+                         tuple(m * a for m, a in zip(inertia, acc)))
 
 
 def bogie_coordinates(out: np.ndarray) -> tuple[float, float, float, float, float]:
@@ -276,7 +306,22 @@ def bogie_coordinates(out: np.ndarray) -> tuple[float, float, float, float, floa
             float(out[FrameOut.Y]), float(out[FrameOut.YAW]), float(out[FrameOut.ROLL]))
 
 
-def frame_point_motion(p: np.ndarray, out: np.ndarray, x: float, z: float
+def car_coordinates(state: np.ndarray, out: np.ndarray) -> tuple[float, ...]:
+    """What the car adds to its leading bogie's coordinates (``bogie_coordinates``) of one
+    car evaluation: the trailing bogie's leading and trailing wheelsets' y and yaw on the
+    track (their Out blocks), its frame's y, yaw, roll and the car body's y, yaw, roll
+    (from the state vector, ``layout.CarState``): what ``rear_bogie/wheelset_state``,
+    ``rear_bogie/trailing/wheelset_state``, ``rear_bogie/frame/state`` and
+    ``car_body/state`` carry.
+    """
+    lead, trail = int(TRAILING_BOGIE), int(TRAILING_BOGIE + TRAILING)
+    return (float(out[lead + Out.Y_REL]), float(out[lead + Out.YAW_REL]),
+            float(out[trail + Out.Y_REL]), float(out[trail + Out.YAW_REL]),
+            *(float(state[i]) for i in (CarState.YF2, CarState.YAWF2, CarState.ROLLF2,
+                                        CarState.YC, CarState.YAWC, CarState.ROLLC)))
+
+
+def frame_point_motion(p: np.ndarray, out: np.ndarray, x: float, z: float, bogie: int = 0
                        ) -> tuple[tuple[float, float, float], tuple[float, float, float]]:
     """What an IMU fixed to the bogie frame at (x, 0, z) from its centre of mass (frame
     axes: x forward, z up) measures, exactly (MODEL.md 16): the rigid frame's point
@@ -286,12 +331,13 @@ def frame_point_motion(p: np.ndarray, out: np.ndarray, x: float, z: float
     x' = (cos psi, sin psi, 0), alpha its rate; r = R (x, 0, z). The accelerations are the
     equations' second derivatives (``FrameOut.AY``/``AYAW``/``AROLL``), not a difference;
     the frame's centre runs at the vehicle's speed on the centre line (no lengthwise or
-    vertical acceleration in the model).
+    vertical acceleration in the model). ``bogie``: which (as :func:`frame_snapshot`).
     """
-    o = out
-    ay0, ayaw, aroll = float(o[FrameOut.AY]), float(o[FrameOut.AYAW]), float(o[FrameOut.AROLL])
-    yaw, roll = float(o[FrameOut.YAW]), float(o[FrameOut.ROLL])
-    vyaw, vroll = float(o[FrameOut.VYAW]), float(o[FrameOut.VROLL])
+    o, offset = out, BOGIE_BLOCKS[bogie]
+    ay0, ayaw, aroll = (float(o[FrameOut.AY + offset]), float(o[FrameOut.AYAW + offset]),
+                        float(o[FrameOut.AROLL + offset]))
+    yaw, roll = float(o[FrameOut.YAW + offset]), float(o[FrameOut.ROLL + offset])
+    vyaw, vroll = float(o[FrameOut.VYAW + offset]), float(o[FrameOut.VROLL + offset])
     cy, sy = math.cos(yaw), math.sin(yaw)
     cr, sr = math.cos(roll), math.sin(roll)
     # R = Rz(psi) Rx(phi): its columns are the frame's axes in the track's
