@@ -47,6 +47,12 @@
     car_body_mass: 44388.0                 # CPP
     bogie_half_spacing: 7.5                # XML u1
     car_body_seat_height: 0.9              # XML h2 - s2 = 1.5584 - 0.6584
+    # DYTSI's vertical springs are preloaded with the weight above them and push along z
+    # only (VerticalSpring.cpp), at their seats rolled with the body: the preloads' roll
+    # moments (MODEL.md 17.4), the seats from CPP's connection points
+    car_body_vertical_seat_depth: 0.3096   # XML v4: secondary vertical springs on the car body at z = -v4
+    secondary_vertical_seat_height: 0.9488 # XML v1 + v2: and on the frame at z = v1 + v2
+    primary_vertical_seat_height: 0.6488   # XML v1: primary vertical springs on the frame at z = v1
     track_irregularity: none               # DYTSI: straight perfect track (Radius 1e99, no irregularity)
     speed: 40.0                            # the transient input's
     initial_lateral_displacement: 0.0001   # XML: the leading wheelset's Y (the transient also starts the trailing bogie's leading one at 8 mm)

@@ -144,6 +144,8 @@
     secondary_vertical_stiffness: 333300.0 # secondary vertical spring, per side: roll stiffness 2 k5 s3^2 (DYTSI XML k5) [N/m]
     secondary_vertical_damping: 20000.0  # secondary vertical damper, per side (DYTSI XML D1) [N s/m]
     secondary_vertical_lever: 0.68       # lateral half-distance of the secondary vertical elements (DYTSI XML s3) [m]
+    primary_vertical_seat_height: 0.0    # height above the frame's centre of mass where the primary vertical springs hold the frame, for their preload's roll moment (MODEL.md 17.4; DYTSI XML v1 = 0.6488; 0: the preloads' moments left out) [m]
+    secondary_vertical_seat_height: 0.0  # height above the frame's centre of mass where the secondary vertical springs bear on the frame, for their preload's roll moment (MODEL.md 17.4; DYTSI XML v1 + v2 = 0.9488; 0: left out) [m]
     secondary_yaw_stiffness: 903350.0    # secondary yaw (torsional) spring frame - car body (DYTSI XML k6, which its car model does not use: it has the yaw dampers below instead) [N m/rad]
     secondary_yaw_damping: 0.0           # secondary longitudinal yaw damper, per side (DYTSI XML D6 = 166669 in its car; 0 here: the classical bogie has the torsional spring) [N s/m]
     yaw_damper_lever: 1.35               # lateral half-distance of the yaw dampers (DYTSI CPP a + l1 + l2) [m]
@@ -155,6 +157,7 @@
     car_body_roll_inertia: 280000.0      # car body roll inertia (DYTSI CPP Ix) [kg m^2]
     bogie_half_spacing: 7.5              # half the distance between the bogie centres (DYTSI XML u1) [m]
     car_body_seat_height: 0.9            # height of the car body's centre of mass above the seats of the secondary lateral springs (DYTSI XML h2 - s2 = 1.5584 - 0.6584) [m]
+    car_body_vertical_seat_depth: 0.0    # depth below the car body's centre of mass where the secondary vertical springs bear on it: their preload m_c g gives the roll moment m_c g v4 phi_c (MODEL.md 17.4; DYTSI XML v4 = 0.3096; 0: left out) [m]
     # --- sim_node settings (the model ignores them) ---
     publish_rate: 100.0                  # output rate in sim time, at most 1/time_step [Hz]
     real_time_factor: 1.0                # sim seconds per wall second; 0 = as fast as possible [-] [run time]

@@ -130,3 +130,36 @@ def test_energy_balance_of_a_flanging_car():
     gross = np.trapezoid(np.abs(power), t)
     assert gross > energy[0]
     assert np.abs(energy - energy[0] - work).max() < 1e-3 * gross
+
+
+@pytest.mark.parametrize("model", ["bogie", "car"])
+def test_the_preloads_roll_moments_are_the_weights_at_the_rolled_seats(model):
+    """DYTSI's vertical springs push along z with the weight above them at seats that roll
+    with the body (MODEL.md 17.4): the roll equations' stiffness changes by exactly
+    m_c g v4 / I_cx on the car body and g (m_carried h_s - (m_carried + m_f) h_p) / I_fx on
+    each frame (m_carried: the bogie's carried mass, on the car half the car body), and
+    nothing else in the Jacobian moves.
+    """
+    seats = {"primary_vertical_seat_height": 0.6488,
+             "secondary_vertical_seat_height": 0.9488}
+    if model == "car":
+        seats["car_body_vertical_seat_depth"] = 0.3096
+    plain = load_config(model=model, contact="dcc", **DAMPED)
+    seated = load_config(model=model, contact="dcc", **DAMPED, **seats)
+    j0, _, _ = linear.jacobian(plain, 60.0)
+    j1, _, _ = linear.jacobian(seated, 60.0)
+    states = [int(s) for s in linear.reduced_states(plain)]
+    bg, g = plain.bogie, plain.wheelset.g
+    carried = 0.5 * plain.car.car_body_mass if model == "car" else bg.carried_mass
+    frame = g * (carried * 0.9488 - (carried + bg.frame_mass) * 0.6488) / bg.frame_roll_inertia
+    expected = np.zeros_like(j0)
+    pairs = [(B.VROLLF, B.ROLLF, frame)]
+    if model == "car":
+        pairs += [(C.VROLLF2, C.ROLLF2, frame),
+                  (C.VROLLC, C.ROLLC, plain.car.car_body_mass * g * 0.3096
+                   / plain.car.car_body_roll_inertia)]
+    for row, col, value in pairs:
+        expected[states.index(int(row)), states.index(int(col))] = value
+    assert abs(frame) > 1.0  # [1/s^2]: a change the check can see
+    scale = np.max(np.abs(j0))
+    assert np.max(np.abs((j1 - j0) - expected)) < 1e-9 * scale

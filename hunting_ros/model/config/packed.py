@@ -55,6 +55,10 @@ DERIVED_SLOTS = (
     ("ACT_YAW_TORQUE", "yaw torque the wheelset's actuator applies [N m]"),
     ("AXLE_MASS", "mass whose weight one axle carries [kg]: the wheelset's M, or for the bogie "
                   "its wheelset plus half the frame and half the carried car body"),
+    ("FRAME_PRELOAD_ROLL", "the vertical springs' preloads' roll moment on a bogie frame per "
+                           "radian of its roll, g (m_carried h_s - (m_carried + m_f) h_p) "
+                           "[N m/rad] (MODEL.md 17.4; 0 with the seat heights 0)"),
+    ("BODY_PRELOAD_ROLL", "and on the car body, m_c g v4 [N m/rad]"),
     ("YAW_LIFT", "c of the yaw's lift -c (sec(psi) - 1) in the 3dof: lam a (seed Eq. 21), "
                  "on a table tan(gamma) e at the centre [m]"),
 ) + tuple((f"SHAPE_{i}", "coefficient of the shape table (hertz.shape_table)")

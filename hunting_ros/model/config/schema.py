@@ -532,6 +532,14 @@ SCHEMA: tuple[Spec, ...] = (
     _f("secondary_vertical_lever", "bogie", 0.68, "m",
        "lateral half-distance of the secondary vertical elements (DYTSI XML s3)", 0.0, 5.0,
        slot="BG_S3"),
+    _f("primary_vertical_seat_height", "bogie", 0.0, "m",
+       "height above the frame's centre of mass where the primary vertical springs hold the "
+       "frame, for their preload's roll moment (MODEL.md 17.4; DYTSI XML v1 = 0.6488; 0: "
+       "the preloads' moments left out)", -5.0, 5.0),
+    _f("secondary_vertical_seat_height", "bogie", 0.0, "m",
+       "height above the frame's centre of mass where the secondary vertical springs bear "
+       "on the frame, for their preload's roll moment (MODEL.md 17.4; DYTSI XML v1 + v2 = "
+       "0.9488; 0: left out)", -5.0, 5.0),
     _f("secondary_yaw_stiffness", "bogie", 903350.0, "N m/rad",
        "secondary yaw (torsional) spring frame - car body (DYTSI XML k6, which its car "
        "model does not use: it has the yaw dampers below instead)", 0.0, _BIG,
@@ -565,6 +573,10 @@ SCHEMA: tuple[Spec, ...] = (
     _f("car_body_seat_height", "car", 0.9, "m",
        "height of the car body's centre of mass above the seats of the secondary lateral "
        "springs (DYTSI XML h2 - s2 = 1.5584 - 0.6584)", -5.0, 5.0, slot="CAR_H"),
+    _f("car_body_vertical_seat_depth", "car", 0.0, "m",
+       "depth below the car body's centre of mass where the secondary vertical springs bear "
+       "on it: their preload m_c g gives the roll moment m_c g v4 phi_c (MODEL.md 17.4; "
+       "DYTSI XML v4 = 0.3096; 0: left out)", -5.0, 5.0),
     # --- sim_node ---
     _f("publish_rate", "node", 100.0, "Hz", "output rate in sim time, at most 1/time_step",
        0.1, 10000.0),

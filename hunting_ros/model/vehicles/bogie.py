@@ -110,7 +110,9 @@ def bogie_block(p, out, obase, dcc, want_out, y1, yaw1, vy1, vyaw1, y2, yaw2, vy
     ayaw2 = (m2 - mp2) / iwz
     ayf = (fp1 + fp2 + fs) / p[P.BG_MF]
     ayawf = (b * (fp1 - fp2) + mp1 + mp2 + m_yaw_s) / p[P.BG_IFZ]
-    arollf = (h1 * (fp1 + fp2) - s2 * fs - kroll_p * rollf + m_roll_s) / p[P.BG_IFX]
+    # the vertical springs' preloads stay vertical at their rolled seats (MODEL.md 17.4)
+    arollf = (h1 * (fp1 + fp2) - s2 * fs - kroll_p * rollf + m_roll_s
+              + p[P.FRAME_PRELOAD_ROLL] * rollf) / p[P.BG_IFX]
     if want_out:
         out[obase + Out.AROLL] = dphi1 * (ay1 - speed * speed * ddyt1) + ddphi1 * vyr1 * vyr1
         out[obase + TRAILING + Out.AROLL] = (dphi2 * (ay2 - speed * speed * ddyt2)

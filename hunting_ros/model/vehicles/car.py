@@ -7,11 +7,12 @@ instead of to a body running straight: at the bogie centre x_b = +L (leading), -
 (trailing), the secondary lateral springs' seat on the car body, h_c below its centre of
 mass, moves by y_c + x_b psi_c + h_c phi_c; the secondary yaw spring and dampers act on
 psi_f - psi_c, the secondary vertical springs on phi_f - phi_c. The car body takes the
-reactions:
+reactions (the last term: the secondary vertical springs' preload m_c g, vertical at seats
+v4 below the centre of mass, MODEL.md 17.4; 0 unless ``car_body_vertical_seat_depth`` set):
 
     m_c y_c''  = -(F_s1 + F_s2)
     I_cz psi_c'' = -L F_s1 + L F_s2 - M_psi,1 - M_psi,2
-    I_cx phi_c'' = -h_c (F_s1 + F_s2) - M_phi,1 - M_phi,2
+    I_cx phi_c'' = -h_c (F_s1 + F_s2) - M_phi,1 - M_phi,2 + m_c g v4 phi_c
 
 (F_s the secondary lateral force on a frame, M its yaw and roll moments). The trailing
 bogie's leading wheelset runs 2 L behind the leading one's. The state is
@@ -55,7 +56,7 @@ def equations_car(s, p, out, dcc, want_out):
                          vseat2, vyawc, vrollc)
     ayc = -(fs1 + fs2) / p[P.CAR_MC]
     ayawc = (half * (fs2 - fs1) - my1 - my2) / p[P.CAR_ICZ]
-    arollc = (-hc * (fs1 + fs2) - mr1 - mr2) / p[P.CAR_ICX]
+    arollc = (-hc * (fs1 + fs2) - mr1 - mr2 + p[P.BODY_PRELOAD_ROLL] * rollc) / p[P.CAR_ICX]
     ds = (0.0, vy1, vyaw1, 0.0, 0.0, ay1, ayaw1, 0.0, speed, vy2, vyaw2, ay2, ayaw2, vyf,
           vyawf, vrollf, ayf, ayawf, arollf, vy3, vyaw3, ay3, ayaw3, vy4, vyaw4, ay4, ayaw4,
           vyf2, vyawf2, vrollf2, ayf2, ayawf2, arollf2, vyc, vyawc, vrollc, ayc, ayawc,

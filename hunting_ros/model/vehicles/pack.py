@@ -115,6 +115,13 @@ def _pack_bogie(config: Config, p: np.ndarray, geometry_flange: bool) -> None:
     p[P.IZ] = bg.bogie_wheelset_yaw_inertia
     p[P.IY] = bg.bogie_wheelset_spin_inertia
     p[P.AXLE_MASS] = axle_mass(config)
+    carried = (0.5 * config.car.car_body_mass if config.options.model == "car"
+               else bg.carried_mass)
+    g = config.wheelset.g
+    p[P.FRAME_PRELOAD_ROLL] = g * (carried * bg.secondary_vertical_seat_height
+                                   - (carried + bg.frame_mass) * bg.primary_vertical_seat_height)
+    p[P.BODY_PRELOAD_ROLL] = (g * config.car.car_body_mass
+                              * config.car.car_body_vertical_seat_depth)
     p[P.KR] = bg.bogie_flange_stiffness
     if not geometry_flange:
         p[P.FLANGE_L], p[P.FLANGE_R] = bg.bogie_flange_clearance, -bg.bogie_flange_clearance
@@ -180,6 +187,8 @@ def pack(config: Config) -> np.ndarray:
         "YAW_LIFT": ws.lam * ws.a if geometry is None else geometry.yaw_lift,
         "ACT_LATERAL_FORCE": 0.0,  # nothing applied until an actuator is commanded
         "ACT_YAW_TORQUE": 0.0,
+        "FRAME_PRELOAD_ROLL": 0.0,  # the bogie's and car's (_pack_bogie)
+        "BODY_PRELOAD_ROLL": 0.0,
     }
     for name, value in derived.items():
         p[P[name]] = value
