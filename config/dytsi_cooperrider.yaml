@@ -35,6 +35,7 @@
     # contact: 50-84 kN per wheel over its 125 m/s cycle): load_transfer, the quasi-static
     # roll balance of each wheelset (MODEL.md 17.3)
     load_transfer: true
+    free_spin: true                        # DYTSI's wheelsets spin freely (WheelSetComponent BETA: I_y beta' = T_L + T_R)
     roll_coupling: false
     gyroscopic: false
     spin_moment: false

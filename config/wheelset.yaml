@@ -18,6 +18,7 @@
     spin: true                           # 2dof: f12 and f22 spin terms of seed Eqs. 24-25
     spin_moment: true                    # 2dof, bogie, car: each contact's spin moment M_z = f12 xi_y - f22 xi_sp of seed Eq. 25 (false: none, DYTSI's contact: its creep forces F_x, F_y only, MODEL.md 17.1)
     load_transfer: false                 # 2dof, bogie, car: each wheelset's wheel loads from its roll balance (the lateral contact forces' lever r0, the suspension's roll moment, the gyroscopic I_y Omega psi_dot) instead of W/2 each, in the creep saturation, DCC's coefficients and the normal loads' lateral part (MODEL.md 17.3)
+    free_spin: false                     # 2dof, bogie, car: each wheelset's spin speed settles where its creep forces' torques about the axle cancel (DYTSI's wheelset spins freely, its BETA), instead of staying V / r_bar (MODEL.md 17.5)
     longitudinal_suspension: true        # 3dof: the yaw springs also restrain x (docs/MODEL.md E9)
     # --- operating point and integration ---
     speed: 20.0                          # forward speed V [m/s] [run time]

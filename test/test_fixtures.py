@@ -47,7 +47,8 @@ NEW_PARAMETERS = ("foxglove_port", "foxglove_host", "executor",  # and parameter
                   "sync_timeout",  # (issue 36)
                   "frame_peak_limit", "frame_peak_count", "frame_imu_height",  # (issue 34)
                   "spin_moment", "load_transfer", "primary_vertical_seat_height",
-                  "secondary_vertical_seat_height", "car_body_vertical_seat_depth")  # (35)
+                  "secondary_vertical_seat_height", "car_body_vertical_seat_depth",
+                  "free_spin")  # (35)
 
 # case -> argv, as make_fixtures.py ran them (FILE.x: the case's output file, RUN: the run)
 sys.path.insert(0, str(HERE))

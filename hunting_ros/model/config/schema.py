@@ -230,6 +230,10 @@ SCHEMA: tuple[Spec, ...] = (
        "contact forces' lever r0, the suspension's roll moment, the gyroscopic I_y Omega "
        "psi_dot) instead of W/2 each, in the creep saturation, DCC's coefficients and the "
        "normal loads' lateral part (MODEL.md 17.3)", slot="SW_LOAD"),
+    _b("free_spin", "options", False,
+       "2dof, bogie, car: each wheelset's spin speed settles where its creep forces' "
+       "torques about the axle cancel (DYTSI's wheelset spins freely, its BETA), instead of "
+       "staying V / r_bar (MODEL.md 17.5)", slot="SW_FREE_SPIN"),
     _b("longitudinal_suspension", "options", True,
        "3dof: the yaw springs also restrain x (docs/MODEL.md E9)", slot="SW_LONG"),
     # --- operating point and integration ---

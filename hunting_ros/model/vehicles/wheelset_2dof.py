@@ -98,6 +98,8 @@ def wheelset_contact(p, out, base, dcc, want_out, y_r, vy_r, yaw_r, vyaw_r, weig
     xi_sr = xi_sp + sc
     # each wheel through the wheel/rail interface (seed Eqs. 23-25, saturated per wheel);
     # the spin switch takes f12 and f22 out of the forces (not out of the coefficients)
+    xi_x0, xi_xr0 = xi_x, xi_xr
+    xi_x, xi_xr = free_spin(p, xi_x0, xi_xr0, f33, f33r, rl, rr)
     fx, fy, mz = creep_forces(p, law, normal, f11, spin * f12, spin * f22, f33, xi_x, xi_y,
                               xi_sl, speed)
     fxr, fyr, mzr = creep_forces(p, law, normal, f11r, spin * f12r, spin * f22r, f33r,
@@ -124,6 +126,7 @@ def wheelset_contact(p, out, base, dcc, want_out, y_r, vy_r, yaw_r, vyaw_r, weig
             shape = shape_at(p, sin2, 1.0 - 2.0 * sin2, dcc)
             f11, f12, f22, f33, a_ax, b_ax = coefficients(p, dcc, normal_l, shape)
             f11r, f12r, f22r, f33r, a_axr, b_axr = coefficients(p, dcc, normal_r, shape)
+        xi_x, xi_xr = free_spin(p, xi_x0, xi_xr0, f33, f33r, rl, rr)
         fx, fy, mz = creep_forces(p, law, normal_l, f11, spin * f12, spin * f22, f33, xi_x,
                                   xi_y, xi_sl, speed)
         fxr, fyr, mzr = creep_forces(p, law, normal_r, f11r, spin * f12r, spin * f22r,
@@ -164,6 +167,22 @@ def wheelset_contact(p, out, base, dcc, want_out, y_r, vy_r, yaw_r, vyaw_r, weig
         out[base + Out.VYAW_REL] = vyaw_r
     return (fy, fyr, grav_y, flange, -(al * fx - ar * fxr), mz, mzr, gyro, max(f11, f11r),
             max(f22, f22r), max(f33, f33r), dphi, ddphi)
+
+
+@njit(cache=True, inline="always")
+def free_spin(p, xi_x, xi_xr, f33, f33r, rl, rr):
+    """The longitudinal creepages of a wheelset whose spin is free (``free_spin``, MODEL.md
+    17.5): its spin speed's perturbation beta adds r_i beta / V to each wheel's, and with
+    the spin's time constant I_y V / (sum f33 r_i^2) (ms) it settles where the creep
+    forces' torques about the axle cancel, r_L F_xL + r_R F_xR = 0 (linear creep: exact);
+    off, the spin stays V / r_bar (both creepages as given).
+    """
+    if p[P.SW_FREE_SPIN] < 0.5:
+        return xi_x, xi_xr
+    r0 = p[P.R0]
+    wl, wr = (r0 + rl) * f33, (r0 + rr) * f33r
+    u = -(wl * xi_x + wr * xi_xr) / (wl * (r0 + rl) + wr * (r0 + rr))
+    return xi_x + (r0 + rl) * u, xi_xr + (r0 + rr) * u
 
 
 @njit(cache=True, inline="always")
