@@ -127,16 +127,7 @@ class BogieLink:
         self._variances = ((spec.accel.noise_density ** 2) * spec.rate,
                            (spec.gyro.noise_density ** 2) * spec.rate)
         self._imu = {t: messages.Built(BY_NAME[t]) for f in self.frames for t in f.topics}
-
-    @property
-    def trailing(self):
-        """The bogie's (the car's leading bogie's) trailing wheelset's last snapshot."""
-        return self.axles[0].snap
-
-    @property
-    def frame(self) -> FrameMonitor:
-        """The bogie's (the car's leading bogie's) frame criterion."""
-        return self.frames[0].monitor
+        self.body = None  # the car body's snapshot of the last instant
 
     def instant(self, time: float):
         """The vehicle's part of the instant now (the stepper's last evaluation): a
@@ -154,9 +145,9 @@ class BogieLink:
             return messages.BogieInstant(front)
         lead, trail = self.axles[1:]
         rear = self.frames[1]
+        self.body = body_snapshot(s.p, s.out)
         return messages.CarInstant(front + (lead.snap, lead.sample, trail.snap, trail.sample,
-                                            rear.snap, rear.sample,
-                                            body_snapshot(s.p, s.out)))
+                                            rear.snap, rear.sample, self.body))
 
     def publish_imu(self) -> None:
         """The frame IMUs' new outputs: through the frame criteria, then on their topics."""
@@ -245,9 +236,8 @@ class BogieLink:
                         f"{k}y_over_q_left": f"{s.y_over_q[0]:.4g}",
                         f"{k}y_over_q_right": f"{s.y_over_q[1]:.4g}",
                         f"{k}instability_rms_n": f"{s.instability_rms:.6g}"})
-        if self.car:
-            s = self.plant.stepper
-            body = body_snapshot(s.p, s.out)
+        if self.body is not None:
+            body = self.body
             out.update({"car_body_lateral_displacement_m": f"{body.position[0]:.6g}",
                         "car_body_yaw_rad": f"{body.position[1]:.6g}",
                         "car_body_roll_rad": f"{body.position[2]:.6g}"})
