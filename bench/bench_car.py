@@ -7,9 +7,16 @@ sim_node holds real time on it.
    same: the cycle grows to the flange within the segment), medians of R; beside DYTSI's
    CPU for the same segments when given (``--dytsi-decaying S --dytsi-hunting S``, from
    bench/peer_dytsi.sh's timed single-speed runs) and the ratios.
-2. sim_node with that car at real-time factor 1 publishing at 1 kHz with a subscriber on
-   every output topic (overrun ticks, aim < 1 %), and its unthrottled factor at 100 Hz;
-   125 m/s (hunting), medians of R.
+2. sim_node with that car at 125 m/s (hunting) as ``ros2 run`` starts it, its own process,
+   watched by a monitoring process that subscribes raw (counts, does not decode) to every
+   output topic, or to the wheelset's rows only (DESIGN.md section 4's table: what a tool
+   made for the wheelset watches): at real-time factor 1 publishing at 1 kHz, 500 Hz and
+   250 Hz (overrun ticks, aim < 1 %; factor; lag resets; the node's CPU per simulated
+   second; messages the monitor received per second), and unthrottled at 100 Hz; medians of
+   R, the cases in turns (``bench_publish.Run``: the node's counters from its
+   /diagnostics). Not in-process: a probe in the node's process decoding every message on
+   the node's executor thread (46 tick topics at 1 kHz: rclpy's take and deserialise cost
+   about 120 µs a message) measures the probe, not the node.
 
 Run: ``source .ci/env && PYTHONPATH=$PWD python bench/bench_car.py --rsgeo RSGEO.dat
 [--repeats R] [--seconds S] [--dytsi-decaying S] [--dytsi-hunting S]``.
@@ -28,8 +35,11 @@ os.environ.setdefault("ROS_DOMAIN_ID", str(random.randint(101, 200)))
 os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from bench_node import run  # noqa: E402
+from bench_publish import ROOT, Run  # noqa: E402
 from peer_dytsi import RAMP_START, Project  # noqa: E402
+
+from hunting_ros.recording.topics import OUTPUTS  # noqa: E402
+from hunting_ros.ros.qos import subscriber_view  # noqa: E402
 
 SEGMENTS = {"decaying": 100.0, "hunting": 125.0}  # [m/s]
 
@@ -58,19 +68,36 @@ def main() -> None:
         if dytsi[name]:
             line += f"; DYTSI {dytsi[name]:.1f} s: {dytsi[name] / median:.0f}x"
         print(line)
-    geometry = dict(contact_geometry="rsgeo", rsgeo_file=args.rsgeo, **_node_overrides())
-    rows: dict[str, list[dict]] = {"car 1 kHz x1": [], "car 100 Hz max": []}
+    params = dict(model="car", contact="dcc", contact_geometry="rsgeo",
+                  rsgeo_file=str(Path(args.rsgeo).resolve()), speed=125.0,
+                  **_node_overrides())
+    every = subscriber_view()
+    wheelset = subscriber_view(tuple(t for t in OUTPUTS if t.vehicle == ""))
+    cases = {  # name: (monitor's topics, node parameters)
+        "every topic, 1 kHz": (every, {"publish_rate": 1000.0}),
+        "every topic, 500 Hz": (every, {"publish_rate": 500.0}),
+        "every topic, 250 Hz": (every, {"publish_rate": 250.0}),
+        "the wheelset's rows, 1 kHz": (wheelset, {"publish_rate": 1000.0}),
+        "every topic, 100 Hz, factor 0": (every, {"publish_rate": 100.0,
+                                                  "real_time_factor": 0.0}),
+    }
+    print(f"2. sim_node on the car at 125 m/s (hunting) as its own process, a monitor "
+          f"process subscribed (raw) to {len(every)} output topics or the wheelset's "
+          f"{len(wheelset)}; factor 1 unless said; medians of {args.repeats}, runs in turns:",
+          flush=True)
+    Run(ROOT, 1.0, **params, publish_rate=100.0).measure()  # warm-up (kernels' cache)
+    results: dict[str, list[dict]] = {name: [] for name in cases}
     for _ in range(args.repeats):
-        rows["car 1 kHz x1"].append(run("car", "dcc", 1000.0, 1.0, args.seconds, geometry,
-                                        speed=125.0))
-        rows["car 100 Hz max"].append(run("car", "dcc", 100.0, 0.0, args.seconds, geometry,
-                                          speed=125.0))
-    print(f"2. sim_node on the car at 125 m/s, medians of {args.repeats}:")
-    for name, runs in rows.items():
+        for name, (topics, extra) in cases.items():
+            results[name].append(Run(ROOT, args.seconds, topics, **params, **extra).measure())
+    for name, runs in results.items():
+        med = {key: statistics.median(r[key] for r in runs) for key in runs[0]}
         shares = ", ".join(f"{r['overrun_pct']:.2f}" for r in runs)
-        print(f"   {name}: factor {statistics.median(r['factor'] for r in runs):.3f}, "
-              f"overrun ticks {statistics.median(r['overrun_pct'] for r in runs):.2f} % "
-              f"(runs {shares}), lag resets {max(r['lag_resets'] for r in runs)}")
+        print(f"   {name}: factor {med['factor']:.3f}, overrun ticks "
+              f"{med['overrun_pct']:.2f} % (runs {shares}), "
+              f"lag resets {max(r['lag_resets'] for r in runs)}, node CPU "
+              f"{1000 * med['cpu_per_sim_s']:.0f} ms per simulated s, monitor received "
+              f"{med['messages_per_s']:.0f} messages/s", flush=True)
 
 
 def _node_overrides() -> dict:

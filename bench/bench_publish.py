@@ -70,11 +70,12 @@ class Monitor:
     /diagnostics decoded with the wall time each arrived.
     """
 
-    def __init__(self, ctx, raw: bool = True) -> None:
+    def __init__(self, ctx, raw: bool = True, topics: dict | None = None) -> None:
         self.node = Node("bench_monitor", context=ctx)
-        self.counts = dict.fromkeys(subscriber_view(), 0)
+        topics = subscriber_view() if topics is None else topics
+        self.counts = dict.fromkeys(topics, 0)
         self.diagnostics: list[tuple[dict, float]] = []
-        for topic, (cls, qos) in subscriber_view().items():
+        for topic, (cls, qos) in topics.items():
             if topic == "/diagnostics":
                 self.node.create_subscription(DiagnosticArray, topic, self._diag, qos)
             else:
@@ -95,8 +96,10 @@ class Monitor:
 class Run:
     """One node process of ``tree`` with ``params``, watched through /diagnostics."""
 
-    def __init__(self, tree: Path, seconds: float, **params) -> None:
+    def __init__(self, tree: Path, seconds: float, topics: dict | None = None,
+                 **params) -> None:
         self.tree, self.seconds, self.params = tree, seconds, params
+        self.topics = topics  # what the monitor subscribes to (None: every output)
 
     def measure(self, foxglove: bool = False) -> dict:
         args = [sys.executable, "-m", "hunting_ros.ros.sim_node", "--ros-args"]
@@ -111,7 +114,7 @@ class Run:
         client = None
         try:
             with ros_context() as ctx:
-                monitor = Monitor(ctx, raw=not DECODE[0])
+                monitor = Monitor(ctx, raw=not DECODE[0], topics=self.topics)
                 ex = make_executor(ctx, monitor.node)
                 beats = monitor.diagnostics
                 if not spin_until(ex, lambda: beats, 300.0):
@@ -133,10 +136,12 @@ class Run:
                 first, t0 = beats[-1]
                 cpu0 = _cpu_seconds(proc.pid)
                 n0 = monitor.counts["lateral_displacement"]
+                m0 = sum(monitor.counts.values())
                 spin_until(ex, lambda: beats[-1][1] - t0 >= self.seconds, self.seconds + 5)
                 last, t1 = beats[-1]
                 cpu = _cpu_seconds(proc.pid) - cpu0
                 received = monitor.counts["lateral_displacement"] - n0
+                messages = sum(monitor.counts.values()) - m0  # every topic's
         finally:
             if client is not None:
                 client.kill()
@@ -152,7 +157,7 @@ class Run:
         resets = int(last["lag_resets"]) - int(first["lag_resets"])
         return {"factor": sim / wall, "overrun_pct": 100.0 * overruns / max(ticks, 1),
                 "lag_resets": resets, "cpu_per_sim_s": cpu / max(sim, 1e-9),
-                "received_per_s": received / wall}
+                "received_per_s": received / wall, "messages_per_s": messages / wall}
 
 
 def worktree(rev: str) -> Path:

@@ -4,6 +4,7 @@ start-up of the executable is checked in test_sim_node_process.py.
 
 import gc
 
+from hunting_ros.ros import gcwatch
 from hunting_ros.ros.gcwatch import GcWatch
 
 
@@ -26,7 +27,12 @@ def test_a_full_collection_is_counted_and_timed():
         assert int(values["gc_full_collections"]) == watch.collections[2]
         assert float(values["gc_pause_max_ms"]) > 0.0
         assert float(values["gc_pause_total_ms"]) >= float(values["gc_pause_max_ms"])
-        assert int(values["gc_frozen_objects"]) == gc.get_freeze_count()
+        try:
+            frozen = gcwatch.freeze()
+            assert frozen == gc.get_freeze_count() > 0
+            assert int(watch.pairs()["gc_frozen_objects"]) == frozen
+        finally:
+            gc.unfreeze()
     finally:
         watch.close()
     counted = sum(watch.collections)

@@ -24,6 +24,7 @@ from __future__ import annotations
 from ..model.safety import FrameMonitor, SafetyMonitor
 from ..model.vehicles.outputs import (
     body_snapshot,
+    evaluation_lists,
     frame_snapshot,
     rear_bogie_slots,
     snapshot,
@@ -82,8 +83,8 @@ class _Axle:
         self.snap = None
         self.sample = None
 
-    def update(self, time: float, s) -> None:
-        self.snap = snapshot(time, s.p, s.state, s.work[0], s.out, self.slots)
+    def update(self, time: float, s, lists) -> None:
+        self.snap = snapshot(time, s.p, s.state, s.work[0], s.out, self.slots, lists)
         self.sample = self.safety.update(self.snap)
 
 
@@ -134,10 +135,11 @@ class BogieLink:
         ``messages.BogieInstant``, on the car a ``messages.CarInstant``.
         """
         s = self.plant.stepper
+        lists = evaluation_lists(s.state, s.work[0], s.out)  # once for every body
         for axle in self.axles:
-            axle.update(time, s)
+            axle.update(time, s, lists)
         for f in self.frames:
-            f.snap = frame_snapshot(s.p, s.out, f.bogie)
+            f.snap = frame_snapshot(s.p, lists[2], f.bogie)
             f.sample = f.monitor.sample()
         t, fr = self.axles[0], self.frames[0]
         front = (t.snap, t.sample, fr.snap, fr.sample)
@@ -145,7 +147,7 @@ class BogieLink:
             return messages.BogieInstant(front)
         lead, trail = self.axles[1:]
         rear = self.frames[1]
-        self.body = body_snapshot(s.p, s.out)
+        self.body = body_snapshot(s.p, lists[2])
         return messages.CarInstant(front + (lead.snap, lead.sample, trail.snap, trail.sample,
                                             rear.snap, rear.sample, self.body))
 

@@ -25,6 +25,17 @@ class Fanout:
         self.outbox, self.recorder, self.live, self.pacer = outbox, recorder, live, pacer
         self._in_tick = False
         self._wanted_now: tuple[list[str], bool] | None = None
+        # each publisher's resolved name, asked once: ``Publisher.topic_name`` goes through
+        # the handle each time (1.6 µs; at 1 kHz on the car, 48 messages a tick, 6 % of
+        # the stepping thread)
+        self._names: dict[object, str] = {}
+
+    def name(self, pub) -> str:
+        """``pub``'s resolved topic name (fixed for its life)."""
+        name = self._names.get(pub)
+        if name is None:
+            name = self._names[pub] = pub.topic_name
+        return name
 
     def wanted(self, pub) -> bool:
         """Whether anyone takes ``pub``'s messages now: a subscriber (about 1 µs to ask the
@@ -32,7 +43,7 @@ class Fanout:
         live-view client.
         """
         return (self.recorder.active or pub.handle.get_subscription_count() > 0
-                or (self.live is not None and self.live.wants(pub.topic_name)))
+                or (self.live is not None and self.live.wants(self.name(pub))))
 
     def tick_wanted(self, pubs: dict, clock) -> tuple[list[str], bool]:
         """The tick topics and whether /clock (``clock``, or None) are :meth:`wanted`,
@@ -64,9 +75,10 @@ class Fanout:
                 self.outbox.submit()
         else:
             pub.handle.publish_raw(data)
-        self.recorder.write(pub.topic_name, data, self.pacer.log_ns)
+        name = self._names.get(pub) or self.name(pub)
+        self.recorder.write(name, data, self.pacer.log_ns)
         if self.live is not None:
-            self.live.log(pub.topic_name, data, self.pacer.now_ns)
+            self.live.log(name, data, self.pacer.now_ns)
 
     def emit(self, pub, msg) -> None:
         """Serialise a message object once (markers, diagnostics, flags) and send it."""

@@ -9,13 +9,25 @@ reports here what the collector still costs (/diagnostics: ``gc_collections``,
 ``gc_frozen_objects``). Full collections
 are rare in a steady run: ``python -m hunting_ros.ros.sim_node`` at 1 kHz publishing for
 61 s made 17 collections, none full, the longest 0.35 ms with the start-up frozen and
-0.87 ms without (one run each, 2026-12-22). No rclpy: the node holds one.
+0.87 ms without (one run each, 2026-12-22). The frozen count is taken once, when
+:func:`freeze` freezes: ``gc.get_freeze_count`` walks the whole frozen list (34 ms in the
+car's node, 2026-12-24: asked at every /diagnostics beat it stalled 34 ticks a second at
+1 kHz). No rclpy: the node holds one.
 """
 
 from __future__ import annotations
 
 import gc
 import time
+
+_FROZEN = [0]  # objects frozen by :func:`freeze` (its count when it froze)
+
+
+def freeze() -> int:
+    """``gc.freeze()`` what exists now and note how many objects are frozen (returned)."""
+    gc.freeze()
+    _FROZEN[0] = gc.get_freeze_count()
+    return _FROZEN[0]
 
 
 class GcWatch:
@@ -46,7 +58,7 @@ class GcWatch:
                 "gc_collections": str(sum(self.collections)),
                 "gc_pause_max_ms": f"{1000 * self.pause_max:.2f}",
                 "gc_pause_total_ms": f"{1000 * self.pause_total:.2f}",
-                "gc_frozen_objects": str(gc.get_freeze_count())}
+                "gc_frozen_objects": str(_FROZEN[0])}
 
     def close(self) -> None:
         """Stop timing (idempotent)."""

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import gc
 import os
 import sys
 import threading
@@ -16,7 +15,7 @@ from rclpy.signals import SignalHandlerOptions
 
 from ..model.config.params import ParameterError
 from ..recording import RecordingError
-from . import startup
+from . import gcwatch, startup
 from .live_view import LiveViewError
 from .signals import catch_stop_signals
 
@@ -68,7 +67,7 @@ def run_node(make_node: Callable[[], Node], name: str, args=None,
         node = make_node()
         # what start-up made lives as long as the process: out of the collector's walks
         # (a full collection over it took 61 ms, gcwatch.py)
-        gc.freeze()
+        gcwatch.freeze()
         if stop.is_set():
             node.get_logger().info("stopped during start-up: closing in order")
         spin_until_signal(node, until=getattr(node, "finished", None), stop=stop)

@@ -35,6 +35,7 @@ import numpy as np
 from ..config.params import ParameterError
 
 AXES = 3  # x, y, z of the sensor frame
+DRAWN_SAMPLES = 256  # samples' worth of normals drawn from the generator at a time
 
 
 @dataclass(frozen=True)
@@ -121,22 +122,32 @@ class Imu:
                            + [spec.gyro.bias_instability] * AXES)
         if spec.bias_model == "gauss_markov":
             self._phi = math.exp(-dt / spec.correlation_time)
-            self._drive = sigma_b * math.sqrt(1.0 - self._phi ** 2)
-            self._drift = sigma_b * self._rng.standard_normal(2 * AXES)  # stationary
+            drive = sigma_b * math.sqrt(1.0 - self._phi ** 2)
+            drift = sigma_b * self._rng.standard_normal(2 * AXES)  # stationary
         else:
             self._phi = 1.0
-            self._drive = sigma_b * math.sqrt(dt)
-            self._drift = np.zeros(2 * AXES)
+            drive = sigma_b * math.sqrt(dt)
+            drift = np.zeros(2 * AXES)
         mean = np.array([spec.accel.bias] * AXES + [spec.gyro.bias] * AXES)
         spread = np.array([spec.accel.bias_stddev] * AXES + [spec.gyro.bias_stddev] * AXES)
         self.turn_on = mean + spread * self._rng.standard_normal(2 * AXES)
+        # per sample in plain floats (a live node samples five of these at 200 Hz): the
+        # same operations in the same order as on arrays, so the same values
+        self._drift, self._drive = drift.tolist(), drive.tolist()
+        self._white_l, self._turn_on_l = self._white.tolist(), self.turn_on.tolist()
+        # the draws of the next samples, taken from the generator a block at a time: a
+        # Generator's normals come in the same sequence whatever the sizes asked for, so
+        # each sample gets exactly the 2 x 6 it got drawn one sample at a time (white
+        # noise, then the drift's drive)
+        self._draws: list[list[float]] = []
+        self._next = 0
         self._queue: deque[ImuSample] = deque()
         self.samples = 0
 
     @property
     def bias(self) -> np.ndarray:
         """The bias now, turn-on plus drift, accelerometer axes then gyroscope axes."""
-        return self.turn_on + self._drift
+        return self.turn_on + np.array(self._drift)
 
     def measure(self, specific_force, angular_velocity, speed: float = math.nan
                 ) -> ImuSample:
@@ -144,14 +155,20 @@ class Imu:
         output now: the measurement of ``delay_samples`` samples ago (``speed`` is kept
         with the sample it was measured with).
         """
-        truth = np.concatenate([np.asarray(specific_force, float),
-                                np.asarray(angular_velocity, float)])
-        noise = self._white * self._rng.standard_normal(2 * AXES)
-        value = truth + self.turn_on + self._drift + noise
-        self._drift = self._phi * self._drift + self._drive * self._rng.standard_normal(
-            2 * AXES)
-        sample = ImuSample(self.samples * self.spec.period, tuple(map(float, value[:AXES])),
-                           tuple(map(float, value[AXES:])), float(speed))
+        if self._next == len(self._draws):
+            self._draws = self._rng.standard_normal((DRAWN_SAMPLES, 4 * AXES)).tolist()
+            self._next = 0
+        draws = self._draws[self._next]
+        self._next += 1
+        truth = [float(v) for v in specific_force] + [float(v) for v in angular_velocity]
+        drift = self._drift
+        value = [t + b + d + w * n for t, b, d, w, n in
+                 zip(truth, self._turn_on_l, drift, self._white_l, draws)]
+        phi = self._phi
+        self._drift = [phi * d + g * n for d, g, n in
+                       zip(drift, self._drive, draws[2 * AXES:])]
+        sample = ImuSample(self.samples * self.spec.period, tuple(value[:AXES]),
+                           tuple(value[AXES:]), float(speed))
         self.samples += 1
         self._queue.append(sample)
         while len(self._queue) > self.spec.delay_samples + 1:

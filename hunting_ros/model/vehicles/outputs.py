@@ -180,13 +180,27 @@ def _contact(o: list, slots: tuple) -> WheelContact:
                         o[y], o[q])
 
 
+def evaluation_lists(state: np.ndarray, rate: np.ndarray, out: np.ndarray
+                     ) -> tuple[list, list, list]:
+    """One evaluation's arrays as the plain lists :func:`snapshot` reads (state and rate
+    with a trailing 0.0 that the NONE slot, -1, reads): made once per instant for all of a
+    vehicle's wheelsets.
+    """
+    s, r = state.tolist(), rate.tolist()
+    s.append(0.0)
+    r.append(0.0)
+    return s, r, out.tolist()
+
+
 def snapshot(time: float, p: np.ndarray, state: np.ndarray, rate: np.ndarray,
-             out: np.ndarray, wheelset: WheelsetSlots = LEADING) -> Snapshot:
+             out: np.ndarray, wheelset: WheelsetSlots = LEADING,
+             lists: tuple[list, list, list] | None = None) -> Snapshot:
     """Name the arrays of one evaluation (``rate`` = the state derivative, ``out`` its
     outputs) for one wheelset (the wheelset's, or the bogie's leading or trailing one); z
     and roll follow seed Eqs. 21-22, spin is the perturbation theta. Read through plain
     lists and int slots (a live node takes one per published instant: numpy scalars and
-    enum members one by one cost most of its 65 µs before).
+    enum members one by one cost most of its 65 µs before); ``lists``: the same arrays'
+    :func:`evaluation_lists`, when the caller has them.
     """
     reads = _READS.get(wheelset)
     if reads is None:
@@ -194,9 +208,7 @@ def snapshot(time: float, p: np.ndarray, state: np.ndarray, rate: np.ndarray,
     contact, outs, slots = reads
     oy, oz, oroll, oyaw, ovy, ovz, ovroll, ovyaw, oaz, oaroll, otrack, oflange, onl, onr = outs
     sx, sspin, svx, svy, svyaw, svspin, sdist = slots
-    s, r, o = state.tolist(), rate.tolist(), out.tolist()
-    s.append(0.0)  # NONE (-1) reads this
-    r.append(0.0)
+    s, r, o = lists or evaluation_lists(state, rate, out)
     m, ix, iy, iz = float(p[_P_M]), float(p[_P_IX]), float(p[_P_IY]), float(p[_P_IZ])
     return Snapshot(
         float(time), float(p[_P_SPEED]), float(p[_P_W]), s[sdist] - wheelset.behind,
@@ -274,20 +286,23 @@ BOGIE_BLOCKS = (0, int(TRAILING_BOGIE))  # where a vehicle's bogie's outputs sta
 #                                        bogie's (the car's leading), the car's trailing
 
 
-def frame_snapshot(p: np.ndarray, out: np.ndarray, bogie: int = 0) -> FrameSnapshot:
+def frame_snapshot(p: np.ndarray, out: np.ndarray | list, bogie: int = 0) -> FrameSnapshot:
     """The frame's state and accelerations of one bogie evaluation (``bogie``: 0 the bogie,
-    or the car's leading one; 1 the car's trailing one).
+    or the car's leading one; 1 the car's trailing one); ``out`` the outputs, or their
+    list.
     """
-    o = out.tolist()
+    o = out if isinstance(out, list) else out.tolist()
     offset = BOGIE_BLOCKS[bogie]
     y = FrameOut.Y + offset
     return _rigid(o, y, FrameOut.AY + offset, (float(p[P.BG_MF]), float(p[P.BG_IFZ]),
                                               float(p[P.BG_IFX])))
 
 
-def body_snapshot(p: np.ndarray, out: np.ndarray) -> FrameSnapshot:
-    """The car body's state and accelerations (``layout.CarOut``) of one car evaluation."""
-    return _rigid(out.tolist(), int(CarOut.Y), int(CarOut.AY),
+def body_snapshot(p: np.ndarray, out: np.ndarray | list) -> FrameSnapshot:
+    """The car body's state and accelerations (``layout.CarOut``) of one car evaluation
+    (``out`` the outputs, or their list).
+    """
+    return _rigid(out if isinstance(out, list) else out.tolist(), int(CarOut.Y), int(CarOut.AY),
                   (float(p[P.CAR_MC]), float(p[P.CAR_ICZ]), float(p[P.CAR_ICX])))
 
 
