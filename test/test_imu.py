@@ -141,3 +141,30 @@ def test_bad_sensor_parameters_are_refused_naming_them():
         load_config(gyro_noise_density=-1.0)
     with pytest.raises(ParameterError, match="imu_bias_model"):
         Imu(_spec(bias_model="pink"))
+
+
+@pytest.mark.parametrize("bias_model", ["gauss_markov", "random_walk"])
+def test_block_drawn_noise_equals_drawing_each_sample(bias_model):
+    """The sensor draws its normals 256 samples at a time and applies them in plain floats
+    (imu.py); its outputs equal, bit for bit, the same model drawn one sample at a time on
+    arrays (white noise, then the drift's drive), past a block's end.
+    """
+    spec = _spec(accel=Channel(2e-3, 0.01, 0.02, 3e-3), gyro=Channel(1e-4, 1e-3, 2e-3, 1e-5),
+                 bias_model=bias_model)
+    imu = Imu(spec, 3)
+    rng = np.random.Generator(np.random.PCG64([spec.seed, 3]))
+    sigma_b = np.array([3e-3] * 3 + [1e-5] * 3)
+    if bias_model == "gauss_markov":
+        phi = math.exp(-spec.period / spec.correlation_time)
+        drive, drift = sigma_b * math.sqrt(1 - phi ** 2), sigma_b * rng.standard_normal(6)
+    else:
+        phi, drive, drift = 1.0, sigma_b * math.sqrt(spec.period), np.zeros(6)
+    turn_on = (np.array([0.01] * 3 + [1e-3] * 3)
+               + np.array([0.02] * 3 + [2e-3] * 3) * rng.standard_normal(6))
+    white = np.array([2e-3] * 3 + [1e-4] * 3) * math.sqrt(spec.rate)
+    truths = np.random.default_rng(1).standard_normal((600, 6))
+    for truth in truths:
+        value = truth + turn_on + drift + white * rng.standard_normal(6)
+        drift = phi * drift + drive * rng.standard_normal(6)
+        sample = imu.measure(truth[:3], truth[3:])
+        assert sample.linear_acceleration + sample.angular_velocity == tuple(value)
