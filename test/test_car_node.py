@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from hunting_ros.model.solve.integrate import Stepper
-from hunting_ros.model.vehicles.layout import CarState
+from hunting_ros.model.vehicles.layout import BogieState, CarState
 from hunting_ros.recording.runs import load_run, resimulate
 from hunting_ros.recording.topics import BOGIE_TOPICS, CAR_TOPICS
 from hunting_ros.ros.qos import subscriber_view
@@ -38,6 +38,7 @@ def car_run(tmp_path_factory):
                  and probe.last("/diagnostics") is not None, "the car's topics at the probe")
         seen = {t.name: probe.count(t.name) for t in BOGIE_TOPICS + CAR_TOPICS}
         last = {t.name: probe.last(t.name) for t in BOGIE_TOPICS + CAR_TOPICS}
+        last["wheelset_markers"] = probe.last("wheelset_markers")
         diagnostics = {kv.key: kv.value for kv in probe.last("/diagnostics").status[0].values}
         node.destroy_node()
     return path, seen, last, diagnostics
@@ -112,3 +113,64 @@ def test_the_rear_rows_carry_the_trailing_bogie_and_the_body_of_the_state(car_ru
     assert np.max(np.abs(rear_y[late] - lead_y[late])) > 0.1 * amplitude  # its own motion
     assert np.max(np.abs(run.car[late, 7])) < 0.5 * amplitude  # the car body sways less
     assert all(math.isfinite(v) for v in run.car.ravel())
+
+
+def test_markers_and_the_live_scene_draw_the_whole_car(car_run):
+    """wheelset_markers on the car: the trailing bogie's wheelsets 2 L and 2 L + 2 b behind
+    the leading wheelset, its frame between them, the car body over both bogies, at the
+    exaggerated lateral positions of the state's slots; the Foxglove scene the same.
+    """
+    from hunting_ros.model.config.params import from_flat
+    from hunting_ros.model.vehicles.outputs import (
+        body_snapshot,
+        frame_snapshot,
+        rear_bogie_slots,
+        snapshot,
+        trailing_slots,
+    )
+    from hunting_ros.ros.markers import WheelsetMarkers
+    from hunting_ros.ros.messages import stamp
+    from hunting_ros.ros.scene import WheelsetScene
+
+    config = from_flat({"model": "car", "speed": SPEED, "track_irregularity": "none"})
+    b, half = config.bogie.semi_wheelbase, config.car.bogie_half_spacing
+    by_ns = {}
+    for m in car_run[2]["wheelset_markers"].markers:
+        by_ns.setdefault(m.ns, []).append(m)
+        p = m.pose.position
+        assert all(map(math.isfinite, (p.x, p.y, p.z, m.pose.orientation.w)))
+    assert len(by_ns["rear_wheelset"]) == 3 and len(by_ns["rear_trailing_wheelset"]) == 3
+    assert by_ns["rear_wheelset"][0].pose.position.x == pytest.approx(-2 * half)
+    assert by_ns["rear_trailing_wheelset"][0].pose.position.x == pytest.approx(
+        -2 * half - 2 * b)
+    assert by_ns["rear_frame"][0].pose.position.x == pytest.approx(-2 * half - b)
+    assert by_ns["car_body"][0].pose.position.x == pytest.approx(-half - b)
+    # drawn from a stepped car: where each part's state puts it
+    stepper = Stepper(config)
+    stepper.state[BogieState.Y1] = stepper.state[CarState.Y3] = 0.004
+    stepper.advance(3000)
+    s, k = stepper, 20.0
+    lead, trail = rear_bogie_slots(s.p)
+    vehicle = (snapshot(0.0, s.p, s.state, s.work[0], s.out, trailing_slots(s.p)),
+               frame_snapshot(s.p, s.out),
+               snapshot(0.0, s.p, s.state, s.work[0], s.out, lead),
+               snapshot(0.0, s.p, s.state, s.work[0], s.out, trail),
+               frame_snapshot(s.p, s.out, 1), body_snapshot(s.p, s.out))
+    markers = WheelsetMarkers(config.wheelset.a, config.wheelset.r0, 1e-5)
+    markers.add_bogie(b)
+    markers.add_car(half)
+    drawn = {}  # each part's first marker: the axle of a wheelset, the box of a body
+    for m in markers.build(stamp(0), s.snapshot(), 0.0, k, vehicle).markers:
+        drawn.setdefault(m.ns, m)
+    state = s.state
+    for ns, slot in (("rear_wheelset", CarState.Y3), ("rear_trailing_wheelset", CarState.Y4),
+                     ("rear_frame", CarState.YF2), ("car_body", CarState.YC)):
+        assert drawn[ns].pose.position.y == pytest.approx(k * float(state[slot]), rel=1e-9)
+    assert abs(state[CarState.Y3]) > 1e-5 and state[CarState.Y3] != state[BogieState.Y1]
+    scene = WheelsetScene(config.wheelset.a, config.wheelset.r0, 1e-5)
+    scene.add_bogie(b)
+    bogie_only = scene.build(0, s.snapshot(), 0.0, k, vehicle[:2])[0].encode()
+    scene.add_car(half)
+    update = scene.build(0, s.snapshot(), 0.0, k, vehicle)[0].encode()  # protobuf
+    for ident in (b"rear_wheelset", b"rear_trailing_wheelset", b"rear_frame", b"car_body"):
+        assert ident in update and ident not in bogie_only

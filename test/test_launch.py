@@ -157,6 +157,41 @@ def test_bogie_layout_plots_both_wheelsets_the_frame_imus_and_the_criterion():
     assert "/wheelset_markers" in layout["configById"]["3D!bogie"]["topics"]
 
 
+def test_car_layout_plots_all_four_wheelsets_both_frames_the_body_and_both_criteria():
+    """foxglove/hunting_car_layout.json: every panel configured, every plotted path a field
+    of a topic the node publishes on the car (the trailing bogie's rows under rear_bogie/,
+    the car body's state), both frames' criteria against the shipped car's bogie limit, the
+    3D panel aimed at the car's middle (-L - b).
+    """
+    from hunting_ros.model import load_config
+    from hunting_ros.model.config.params import from_flat, to_flat
+    from hunting_ros.model.safety import frame_limit
+    from hunting_ros.model.vehicles.pack import bogie_mass
+
+    layout = json.loads((ROOT / "foxglove" / "hunting_car_layout.json").read_text())
+    assert set(_leaves(layout["layout"])) == set(layout["configById"])
+    topics = {("/" + t).replace("//", "/"): msg for t, (msg, _) in OUTPUT_TOPICS.items()}
+    paths = [p["value"] for cfg in layout["configById"].values() for p in cfg.get("paths", [])]
+    for needed in ("/wheelset_state", "/trailing/wheelset_state", "/rear_bogie/wheelset_state",
+                   "/rear_bogie/trailing/wheelset_state", "/frame/state",
+                   "/rear_bogie/frame/state", "/car_body/state", "/rear_bogie/frame/imu_leading",
+                   "/rear_bogie/frame/imu_trailing",
+                   "/rear_bogie/running_safety/frame_acceleration_rms",
+                   "/running_safety/frame_acceleration_rms"):
+        assert any(p.startswith(needed + ".") for p in paths), needed
+    for value in paths:
+        topic = next(t for t in sorted(topics, key=len, reverse=True)
+                     if value.startswith(t + "."))
+        assert _field_exists(topics[topic], value[len(topic) + 1:]), value
+    car = from_flat({**to_flat(load_config()), "model": "car"})
+    line = layout["configById"]["Plot!criterion"]["referenceLines"][0]["value"]
+    assert line == pytest.approx(frame_limit(bogie_mass(car)), abs=1e-4)
+    three_d = layout["configById"]["3D!car"]
+    assert "/wheelset_markers" in three_d["topics"]
+    assert three_d["cameraState"]["target"][0] == pytest.approx(
+        -car.car.bogie_half_spacing - car.bogie.semi_wheelbase, abs=1e-3)
+
+
 def test_live_layout_is_the_recording_layout_drawing_the_scene():
     """foxglove/hunting_live_layout.json (the live view's) is hunting_layout.json with the
     3D panel drawing the live view's /foxglove/scene (and its frame transforms) instead of

@@ -111,13 +111,32 @@ FRAME_HEIGHT = 0.25  # [m] the frame's box, drawn this far above the axles
 FRAME_THICKNESS = 0.15  # [m]
 
 
-def drawn_frame(frame, b: float, a: float, r0: float, exaggeration: float) -> DrawnFrame:
+def drawn_frame(frame, b: float, a: float, r0: float, exaggeration: float,
+                x0: float = 0.0) -> DrawnFrame:
     """Where the bogie frame (``outputs.FrameSnapshot``) is drawn: between the axles
-    (leading at x = 0, trailing at -2 b), above them, yawed and rolled.
+    (its leading one at x = ``x0``, its trailing one at x0 - 2 b), above them, yawed and
+    rolled.
     """
     y, yaw, roll = (exaggeration * v for v in frame.position)
-    return DrawnFrame((-b, y, r0 + FRAME_HEIGHT), yaw, roll,
+    return DrawnFrame((x0 - b, y, r0 + FRAME_HEIGHT), yaw, roll,
                       (2.0 * b + 0.8, 2.0 * a + 0.2, FRAME_THICKNESS))
+
+
+BODY_HEIGHT = 1.6  # [m] the car body's box centre above the axles (a drawing, not its
+#                    centre of mass)
+BODY_SIZE_Z = 1.2  # [m]
+BODY_COLOR = (0.85, 0.85, 0.9, 0.25)  # translucent, so the bogies show through
+
+
+def drawn_body(body, half_spacing: float, b: float, a: float, r0: float,
+               exaggeration: float) -> DrawnFrame:
+    """Where the car body (``outputs.FrameSnapshot`` of ``car_body/state``) is drawn: a
+    box over both bogies (their centres at x = -b and -2 L - b, the body's at -L - b),
+    yawed and rolled as the body is.
+    """
+    y, yaw, roll = (exaggeration * v for v in body.position)
+    return DrawnFrame((-half_spacing - b, y, r0 + BODY_HEIGHT), yaw, roll,
+                      (2.0 * half_spacing + 2.0 * b + 3.0, 2.0 * a + 1.2, BODY_SIZE_Z))
 
 
 def label(snap: Snapshot, exaggeration: float) -> str:
@@ -188,6 +207,8 @@ class WheelsetMarkers:
         # the bogie's trailing wheelset and frame (ns "trailing_wheelset", "frame"), added
         # by :meth:`add_bogie`
         self.bogie: tuple[float, list[Marker]] | None = None
+        # the car's trailing bogie (two wheelsets, frame) and body, added by :meth:`add_car`
+        self.car: tuple[float, list[Marker]] | None = None
         self._marker = marker
         self.array = MarkerArray(markers=[*self.rails, self.sleepers, self.axle, *self.wheels,
                                           *self.contacts, *self.creep, *self.loads,
@@ -210,6 +231,33 @@ class WheelsetMarkers:
         self.bogie = (b, parts)
         self.array.markers.extend(parts)
 
+    def _wheelset_parts(self, first: int, ns: str) -> list[Marker]:
+        """An axle and its two wheels (ids ``first``, +1, +2)."""
+        a, r0, marker = self.a, self.r0, self._marker
+        return ([marker(first, Marker.CYLINDER, Vector3(x=0.16, y=0.16, z=2 * a + 0.3),
+                        STEEL, ns)]
+                + [marker(first + 1 + k, Marker.CYLINDER, Vector3(x=2 * r0, y=2 * r0, z=0.14),
+                          STEEL, ns) for k in range(2)])
+
+    def add_car(self, half_spacing: float) -> None:
+        """Draw the car (after :meth:`add_bogie`): its trailing bogie's wheelsets
+        (``rear_wheelset`` at -2 L, ``rear_trailing_wheelset`` at -2 L - 2 b), its frame
+        (``rear_frame``) and the car body over both bogies (``car_body``, translucent).
+        """
+        b = self.bogie[0]
+        a, marker = self.a, self._marker
+        parts = self._wheelset_parts(120, "rear_wheelset")
+        parts += self._wheelset_parts(130, "rear_trailing_wheelset")
+        parts.append(marker(140, Marker.CUBE, Vector3(x=2 * b + 0.8, y=2 * a + 0.2,
+                                                      z=FRAME_THICKNESS),
+                            ColorRGBA(r=0.2, g=0.45, b=0.8, a=0.6), "rear_frame"))
+        r, g, bl, al = BODY_COLOR
+        parts.append(marker(150, Marker.CUBE, Vector3(x=2 * half_spacing + 2 * b + 3.0,
+                                                      y=2 * a + 1.2, z=BODY_SIZE_Z),
+                            ColorRGBA(r=r, g=g, b=bl, a=al), "car_body"))
+        self.car = (half_spacing, parts)
+        self.array.markers.extend(parts)
+
     def build(self, stamp: Time, snap: Snapshot, distance: float, exaggeration: float,
               vehicle=None) -> MarkerArray:
         """The markers for ``snap`` after ``distance`` [m] travelled (``vehicle``: the
@@ -217,7 +265,9 @@ class WheelsetMarkers:
         """
         d = drawn(snap, self.a, self.r0, exaggeration)
         if self.bogie is not None and vehicle is not None:
-            self._draw_bogie(*vehicle, exaggeration)
+            self._draw_bogie(*vehicle[:2], exaggeration)
+            if self.car is not None and len(vehicle) == 6:
+                self._draw_car(*vehicle[2:], exaggeration)
         for m in self.array.markers:
             m.header.stamp = stamp
         offset = -(distance % SLEEPER_SPACING)
@@ -256,7 +306,24 @@ class WheelsetMarkers:
 
     def _draw_bogie(self, trailing: Snapshot, frame, exaggeration: float) -> None:
         b, (axle, left, right, box) = self.bogie
-        d = drawn(trailing, self.a, self.r0, exaggeration, x0=-2.0 * b)
+        self._draw_wheelset((axle, left, right), trailing, -2.0 * b, exaggeration)
+        self._draw_box(box, drawn_frame(frame, b, self.a, self.r0, exaggeration))
+
+    def _draw_car(self, leading: Snapshot, trailing: Snapshot, frame, body,
+                  exaggeration: float) -> None:
+        """The car's trailing bogie (its wheelsets' snapshots and frame) and its body."""
+        b = self.bogie[0]
+        half, parts = self.car
+        x0 = -2.0 * half
+        self._draw_wheelset(parts[0:3], leading, x0, exaggeration)
+        self._draw_wheelset(parts[3:6], trailing, x0 - 2.0 * b, exaggeration)
+        self._draw_box(parts[6], drawn_frame(frame, b, self.a, self.r0, exaggeration, x0))
+        self._draw_box(parts[7], drawn_body(body, half, b, self.a, self.r0, exaggeration))
+
+    def _draw_wheelset(self, parts, snap: Snapshot, x0: float, exaggeration: float) -> None:
+        """An axle and its wheels (``parts``) where ``snap``'s wheelset is, ``x0`` ahead."""
+        axle, left, right = parts
+        d = drawn(snap, self.a, self.r0, exaggeration, x0=x0)
         qx, qy, qz, qw = turn_quaternion(d.yaw, d.roll, axle=True)
         turn = Quaternion(x=qx, y=qy, z=qz, w=qw)
         p = axle.pose.position
@@ -267,7 +334,9 @@ class WheelsetMarkers:
             p.x, p.y, p.z = centre
             wheel.pose.orientation = turn
             wheel.color = RED if d.flange_side == name else STEEL
-        f = drawn_frame(frame, b, self.a, self.r0, exaggeration)
+
+    @staticmethod
+    def _draw_box(box: Marker, f: DrawnFrame) -> None:
         p = box.pose.position
         p.x, p.y, p.z = f.centre
         qx, qy, qz, qw = turn_quaternion(f.yaw, f.roll, axle=False)

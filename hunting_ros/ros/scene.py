@@ -39,12 +39,15 @@ from foxglove.messages import (
 from ..model.vehicles.outputs import Snapshot
 from ..model.wheel_rail.sections import Sections
 from .markers import (
+    BODY_COLOR,
     LOAD_SCALE,
     PALETTE,
     RAIL_LENGTH,
     SECTION_WIDTH,
     SLEEPER_SPACING,
+    DrawnFrame,
     drawn,
+    drawn_body,
     drawn_frame,
     label,
     turn_quaternion,
@@ -53,6 +56,8 @@ from .markers import (
 TRACK, WHEELSET = "track", "wheelset"
 GREY, BROWN, STEEL, RED, GREEN, ORANGE, WHITE = (
     Color(r=r, g=g, b=b, a=1.0) for r, g, b in PALETTE.values())  # the markers' colours
+FRAME = Color(r=0.2, g=0.45, b=0.8, a=0.6)  # a bogie frame's box
+BODY = Color(r=BODY_COLOR[0], g=BODY_COLOR[1], b=BODY_COLOR[2], a=BODY_COLOR[3])
 IDENTITY = Quaternion(x=0.0, y=0.0, z=0.0, w=1.0)
 # Rx(-90 deg): a cylinder's axis (z) onto the axle's (y); Ry(+90 deg): an arrow's (x) down
 AXLE_TURN = Quaternion(x=-math.sin(math.pi / 4), y=0.0, z=0.0, w=math.cos(math.pi / 4))
@@ -95,6 +100,7 @@ class WheelsetScene:
         self.a, self.r0, self.force_scale = a, r0, force_scale
         self.sections = sections
         self.bogie_b: float | None = None  # a bogie's semi-wheelbase (add_bogie)
+        self.car_l: float | None = None  # the car's bogie half spacing (add_car)
         self.rail_lines = [] if sections is None else [
             _line([Point3(x=0.0, y=float(u), z=float(v)) for u, v in zip(y, z)], GREY)
             for y, z in sections.rails]
@@ -105,13 +111,21 @@ class WheelsetScene:
         """
         self.bogie_b = b
 
-    def _bogie(self, at, trailing: Snapshot, frame, exaggeration: float) -> list:
-        a, r0, b = self.a, self.r0, self.bogie_b
-        d = drawn(trailing, a, r0, exaggeration, x0=-2.0 * b)
+    def add_car(self, half_spacing: float) -> None:
+        """Draw the car (after :meth:`add_bogie`): entities ``rear_wheelset``,
+        ``rear_trailing_wheelset``, ``rear_frame`` and ``car_body``, placed as
+        ``wheelset_markers`` places them.
+        """
+        self.car_l = half_spacing
+
+    def _wheelset(self, at, ident: str, snap: Snapshot, x0: float,
+                  exaggeration: float) -> SceneEntity:
+        a, r0 = self.a, self.r0
+        d = drawn(snap, a, r0, exaggeration, x0=x0)
         qx, qy, qz, qw = turn_quaternion(d.yaw, d.roll, axle=True)
         q = Quaternion(x=qx, y=qy, z=qz, w=qw)
-        wheelset = SceneEntity(
-            timestamp=at, frame_id=TRACK, id="trailing_wheelset",
+        return SceneEntity(
+            timestamp=at, frame_id=TRACK, id=ident,
             cylinders=[CylinderPrimitive(pose=_pose(*d.centre, q),
                                          size=Vector3(x=0.16, y=0.16, z=2 * a + 0.3),
                                          bottom_scale=1.0, top_scale=1.0, color=STEEL)]
@@ -119,13 +133,30 @@ class WheelsetScene:
                                  size=Vector3(x=2 * r0, y=2 * r0, z=0.14), bottom_scale=1.0,
                                  top_scale=1.0, color=RED if d.flange_side == name else STEEL)
                for centre, name in zip(d.wheels, ("left", "right"))])
-        f = drawn_frame(frame, b, a, r0, exaggeration)
+
+    @staticmethod
+    def _box(at, ident: str, f: DrawnFrame, color: Color) -> SceneEntity:
         qx, qy, qz, qw = turn_quaternion(f.yaw, f.roll, axle=False)
-        box = SceneEntity(timestamp=at, frame_id=TRACK, id="frame", cubes=[CubePrimitive(
+        return SceneEntity(timestamp=at, frame_id=TRACK, id=ident, cubes=[CubePrimitive(
             pose=_pose(*f.centre, Quaternion(x=qx, y=qy, z=qz, w=qw)),
-            size=Vector3(x=f.size[0], y=f.size[1], z=f.size[2]),
-            color=Color(r=0.2, g=0.45, b=0.8, a=0.6))])
-        return [wheelset, box]
+            size=Vector3(x=f.size[0], y=f.size[1], z=f.size[2]), color=color)])
+
+    def _bogie(self, at, trailing: Snapshot, frame, exaggeration: float) -> list:
+        a, r0, b = self.a, self.r0, self.bogie_b
+        return [self._wheelset(at, "trailing_wheelset", trailing, -2.0 * b, exaggeration),
+                self._box(at, "frame", drawn_frame(frame, b, a, r0, exaggeration), FRAME)]
+
+    def _car(self, at, leading: Snapshot, trailing: Snapshot, frame, body,
+             exaggeration: float) -> list:
+        a, r0, b, half = self.a, self.r0, self.bogie_b, self.car_l
+        x0 = -2.0 * half
+        return [self._wheelset(at, "rear_wheelset", leading, x0, exaggeration),
+                self._wheelset(at, "rear_trailing_wheelset", trailing, x0 - 2.0 * b,
+                               exaggeration),
+                self._box(at, "rear_frame", drawn_frame(frame, b, a, r0, exaggeration, x0),
+                          FRAME),
+                self._box(at, "car_body", drawn_body(body, half, b, a, r0, exaggeration),
+                          BODY)]
 
     def build(self, time_ns: int, snap: Snapshot, distance: float, exaggeration: float,
               vehicle=None) -> tuple[SceneUpdate, FrameTransforms]:
@@ -181,7 +212,9 @@ class WheelsetScene:
                 text=label(snap, exaggeration))])
         entities = [track, wheelset, contacts]
         if self.bogie_b is not None and vehicle is not None:
-            entities += self._bogie(at, *vehicle, exaggeration)
+            entities += self._bogie(at, *vehicle[:2], exaggeration)
+            if self.car_l is not None and len(vehicle) == 6:
+                entities += self._car(at, *vehicle[2:], exaggeration)
         if self.sections is not None:  # the cross-sections as wheelset_markers draws them
             wheels = []
             for i, name in enumerate(("left", "right")):
