@@ -6,8 +6,10 @@
 # and the CPU of both (bench/bench_car.py). Run from the repository with its .venv active
 # (source .ci/env).
 #
-#   bash bench/peer_dytsi.sh [DYTSI_SOURCE] [SCRATCH]
+#   [GYRO=1] bash bench/peer_dytsi.sh [DYTSI_SOURCE] [SCRATCH]
 #
+# GYRO=1: also a copy of DYTSI with its wheelset's gyroscopic roll term corrected
+# (SCRATCH-gyro, MODEL.md 17.6) and its ramps beside the project's (about 20 more minutes).
 # DYTSI_SOURCE: a git directory of github:daniele-bigoni/dytsi (the search tool's
 # `fetch` puts one at /work/.mirror/daniele-bigoni+dytsi/repo) or a checkout; SCRATCH:
 # where it is built and run (default /tmp/dytsi-peer). DYTSI is LGPL-3: it is built and
@@ -54,7 +56,8 @@ cd "$SCRATCH/input"
 # 20-160 m/s at 1 m/s is 141 segments): the ramp up 100-125 m/s each from the input's
 # disturbance (StartingValues type "all", as shipped), the ramp down 125-60 m/s each from
 # the last speed's final state (type "first", in 5 m/s steps: a hunting segment costs DYTSI
-# about 2 minutes), and single 10 s segments at 100 m/s
+# about 2 minutes; then on from 60 m/s in 1 m/s steps, below), and single 10 s segments
+# at 100 m/s
 # (decaying) and 125 m/s (hunting) timed alone for bench/bench_car.py
 narrowed() {  # NAME START END STEP TYPE: a copy of the straight input with that range
     python3 - "$@" <<'PY'
@@ -88,15 +91,60 @@ for name in inputTransient-Cooperrider peer-up-100-125 peer-down-125-60-5 peer-o
         peer-one-125; do
     run "$name"
 done
-# the ramp down goes on below 60 m/s from where it ended (every body's state, its last row)
-python3 "$HERE/dytsi_restart.py" down-55-20-5 55.0 20.0 -5.0 \
+# the ramp down goes on below 60 m/s from where it ended (every body's state, its last
+# row): in 1 m/s steps to 55 (where the large cycle folds), then in 5 m/s steps to 20
+python3 "$HERE/dytsi_restart.py" down-59-55-1 59.0 55.0 -1.0 \
     Output/Cooperrider/down-125-60-5/output.dat
-run peer-down-55-20-5
+run peer-down-59-55-1
+python3 "$HERE/dytsi_restart.py" down-50-20-5 50.0 20.0 -5.0 \
+    Output/Cooperrider/down-59-55-1/output.dat
+run peer-down-50-20-5
+if [ "${GYRO:-0}" = 1 ]; then
+    # which program is right at high speed and at the fold (MODEL.md 17.6): a second copy
+    # of DYTSI with its wheelset's gyroscopic roll term (I_y - I_z) Omega psi_dot written
+    # I_y Omega psi_dot, its ramp up 120-125 m/s and its ramp down as above
+    G="$SCRATCH-gyro"
+    if [ ! -x "$G/build/src/DYTSI" ]; then
+        rm -rf "$G" && cp -r "$SCRATCH" "$G" && rm -rf "$G/input/Output" "$G"/input/*.time
+        python3 - "$G/src/GeneralModel/WheelSetComponent.cpp" <<'PY'
+import sys
+path = sys.argv[1]
+src = open(path).read()
+old = ("(this->get_Iy() - this->get_Iz()) * (\n                     - Omega * cos_Phi_se * v / R +"
+       "\n                    Omega * this->locY[PSIDOT] );")
+new = ("(this->get_Iy() - this->get_Iz()) * (\n                     - Omega * cos_Phi_se * v / R) +"
+       "\n                    this->get_Iy() * Omega * this->locY[PSIDOT];")
+if old not in src:
+    sys.exit("peer_dytsi: the gyroscopic roll term is not where it was: not patched")
+open(path, "w").write(src.replace(old, new))
+PY
+        (cd "$G/build" && make -s -j2)
+    fi
+    (
+        cd "$G/input"
+        narrowed up-120-125 120.0 125.0 1.0 all
+        narrowed down-125-60-5 125.0 60.0 -5.0 first
+        for name in peer-up-120-125 peer-down-125-60-5; do
+            run "$name"
+        done
+        python3 "$HERE/dytsi_restart.py" down-59-55-1 59.0 55.0 -1.0 \
+            Output/Cooperrider/down-125-60-5/output.dat
+        run peer-down-59-55-1
+    )
+fi
 cd "$HERE/.."
 OUT="$SCRATCH/input/Output/Cooperrider"
 python3 bench/peer_dytsi.py --rsgeo "$SCRATCH/input/RSGEO/1o40/RSGEO.dat" \
     --transient "$OUT/01-Transient/output.dat" --up "$OUT/up-100-125/output.dat" \
-    --down "$OUT/down-125-60-5/output.dat" "$OUT/down-55-20-5/output.dat" || status=$?
+    --down "$OUT/down-125-60-5/output.dat" "$OUT/down-59-55-1/output.dat" \
+    "$OUT/down-50-20-5/output.dat" || status=$?
+if [ "${GYRO:-0}" = 1 ]; then
+    GOUT="$SCRATCH-gyro/input/Output/Cooperrider"
+    echo "peer_dytsi: against DYTSI with I_y Omega psi_dot (GYRO=1):"
+    python3 bench/peer_dytsi.py --rsgeo "$SCRATCH/input/RSGEO/1o40/RSGEO.dat" \
+        --up "$GOUT/up-120-125/output.dat" \
+        --down "$GOUT/down-125-60-5/output.dat" "$GOUT/down-59-55-1/output.dat" || true
+fi
 python3 bench/bench_car.py --rsgeo "$SCRATCH/input/RSGEO/1o40/RSGEO.dat" \
     --dytsi-decaying "$(cat "$SCRATCH/input/peer-one-100.time")" \
     --dytsi-hunting "$(cat "$SCRATCH/input/peer-one-125.time")"
