@@ -130,6 +130,23 @@ def test_foxglove_layout_plots_what_the_node_publishes():
     assert 'glob("foxglove/*.json")' in (ROOT / "setup.py").read_text()
 
 
+def _plots_fields_of_topics(name: str, needed: tuple[str, ...]) -> dict:
+    """The layout ``foxglove/name``, checked: every panel of its tree configured, a plotted
+    path on each ``needed`` topic, every plotted path a field of a published topic.
+    """
+    layout = json.loads((ROOT / "foxglove" / name).read_text())
+    assert set(_leaves(layout["layout"])) == set(layout["configById"])
+    topics = {("/" + t).replace("//", "/"): msg for t, (msg, _) in OUTPUT_TOPICS.items()}
+    paths = [p["value"] for cfg in layout["configById"].values() for p in cfg.get("paths", [])]
+    for topic in needed:
+        assert any(p.startswith(topic + ".") for p in paths), topic
+    for value in paths:
+        topic = next(t for t in sorted(topics, key=len, reverse=True)
+                     if value.startswith(t + "."))
+        assert _field_exists(topics[topic], value[len(topic) + 1:]), value
+    return layout
+
+
 def test_bogie_layout_plots_both_wheelsets_the_frame_imus_and_the_criterion():
     """foxglove/hunting_bogie_layout.json: every panel configured, every plotted path a
     field of a topic the node publishes on the bogie (both wheelsets, the frame, its IMUs,
@@ -140,17 +157,9 @@ def test_bogie_layout_plots_both_wheelsets_the_frame_imus_and_the_criterion():
     from hunting_ros.model.safety import frame_limit
     from hunting_ros.model.vehicles.pack import bogie_mass
 
-    layout = json.loads((ROOT / "foxglove" / "hunting_bogie_layout.json").read_text())
-    assert set(_leaves(layout["layout"])) == set(layout["configById"])
-    topics = {("/" + t).replace("//", "/"): msg for t, (msg, _) in OUTPUT_TOPICS.items()}
-    paths = [p["value"] for cfg in layout["configById"].values() for p in cfg.get("paths", [])]
-    for needed in ("/trailing/wheelset_state", "/frame/state", "/frame/imu_leading",
-                   "/frame/imu_trailing", "/running_safety/frame_acceleration_rms"):
-        assert any(p.startswith(needed + ".") for p in paths), needed
-    for value in paths:
-        topic = next(t for t in sorted(topics, key=len, reverse=True)
-                     if value.startswith(t + "."))
-        assert _field_exists(topics[topic], value[len(topic) + 1:]), value
+    layout = _plots_fields_of_topics("hunting_bogie_layout.json", (
+        "/trailing/wheelset_state", "/frame/state", "/frame/imu_leading",
+        "/frame/imu_trailing", "/running_safety/frame_acceleration_rms"))
     bogie = from_flat({**to_flat(load_config()), "model": "bogie"})
     line = layout["configById"]["Plot!criterion"]["referenceLines"][0]["value"]
     assert line == pytest.approx(frame_limit(bogie_mass(bogie)), abs=1e-4)
@@ -168,21 +177,12 @@ def test_car_layout_plots_all_four_wheelsets_both_frames_the_body_and_both_crite
     from hunting_ros.model.safety import frame_limit
     from hunting_ros.model.vehicles.pack import bogie_mass
 
-    layout = json.loads((ROOT / "foxglove" / "hunting_car_layout.json").read_text())
-    assert set(_leaves(layout["layout"])) == set(layout["configById"])
-    topics = {("/" + t).replace("//", "/"): msg for t, (msg, _) in OUTPUT_TOPICS.items()}
-    paths = [p["value"] for cfg in layout["configById"].values() for p in cfg.get("paths", [])]
-    for needed in ("/wheelset_state", "/trailing/wheelset_state", "/rear_bogie/wheelset_state",
-                   "/rear_bogie/trailing/wheelset_state", "/frame/state",
-                   "/rear_bogie/frame/state", "/car_body/state", "/rear_bogie/frame/imu_leading",
-                   "/rear_bogie/frame/imu_trailing",
-                   "/rear_bogie/running_safety/frame_acceleration_rms",
-                   "/running_safety/frame_acceleration_rms"):
-        assert any(p.startswith(needed + ".") for p in paths), needed
-    for value in paths:
-        topic = next(t for t in sorted(topics, key=len, reverse=True)
-                     if value.startswith(t + "."))
-        assert _field_exists(topics[topic], value[len(topic) + 1:]), value
+    layout = _plots_fields_of_topics("hunting_car_layout.json", (
+        "/wheelset_state", "/trailing/wheelset_state", "/rear_bogie/wheelset_state",
+        "/rear_bogie/trailing/wheelset_state", "/frame/state", "/rear_bogie/frame/state",
+        "/car_body/state", "/rear_bogie/frame/imu_leading", "/rear_bogie/frame/imu_trailing",
+        "/rear_bogie/running_safety/frame_acceleration_rms",
+        "/running_safety/frame_acceleration_rms"))
     car = from_flat({**to_flat(load_config()), "model": "car"})
     line = layout["configById"]["Plot!criterion"]["referenceLines"][0]["value"]
     assert line == pytest.approx(frame_limit(bogie_mass(car)), abs=1e-4)

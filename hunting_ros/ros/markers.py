@@ -108,6 +108,7 @@ class DrawnFrame:
 
 
 FRAME_HEIGHT = 0.25  # [m] the frame's box, drawn this far above the axles
+FRAME_COLOR = ColorRGBA(r=0.2, g=0.45, b=0.8, a=0.6)  # a bogie frame's box, translucent
 FRAME_THICKNESS = 0.15  # [m]
 
 
@@ -219,14 +220,10 @@ class WheelsetMarkers:
         """Draw a bogie of semi-wheelbase ``b``: its trailing wheelset (axle, wheels) and
         its frame (a translucent box) join the array.
         """
-        a, r0, marker = self.a, self.r0, self._marker
-        frame_color = ColorRGBA(r=0.2, g=0.45, b=0.8, a=0.6)
-        parts = [marker(100, Marker.CYLINDER, Vector3(x=0.16, y=0.16, z=2 * a + 0.3), STEEL,
-                        "trailing_wheelset")]
-        parts += [marker(101 + k, Marker.CYLINDER, Vector3(x=2 * r0, y=2 * r0, z=0.14), STEEL,
-                         "trailing_wheelset") for k in range(2)]
+        a, marker = self.a, self._marker
+        parts = self._wheelset_parts(100, "trailing_wheelset")
         parts.append(marker(110, Marker.CUBE, Vector3(x=2 * b + 0.8, y=2 * a + 0.2,
-                                                      z=FRAME_THICKNESS), frame_color,
+                                                      z=FRAME_THICKNESS), FRAME_COLOR,
                             "frame"))
         self.bogie = (b, parts)
         self.array.markers.extend(parts)
@@ -249,8 +246,8 @@ class WheelsetMarkers:
         parts = self._wheelset_parts(120, "rear_wheelset")
         parts += self._wheelset_parts(130, "rear_trailing_wheelset")
         parts.append(marker(140, Marker.CUBE, Vector3(x=2 * b + 0.8, y=2 * a + 0.2,
-                                                      z=FRAME_THICKNESS),
-                            ColorRGBA(r=0.2, g=0.45, b=0.8, a=0.6), "rear_frame"))
+                                                      z=FRAME_THICKNESS), FRAME_COLOR,
+                            "rear_frame"))
         r, g, bl, al = BODY_COLOR
         parts.append(marker(150, Marker.CUBE, Vector3(x=2 * half_spacing + 2 * b + 3.0,
                                                       y=2 * a + 1.2, z=BODY_SIZE_Z),
