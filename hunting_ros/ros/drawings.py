@@ -42,9 +42,7 @@ class Drawings:
         (``vehicle``: the bogie's ``messages.BogieInstant``: its trailing wheelset and
         frame drawn; the car's ``CarInstant``: those of both bogies and the car body).
         """
-        parts = None if vehicle is None else (
-            (vehicle[0], vehicle[2]) if len(vehicle) < 11 else
-            (vehicle[0], vehicle[2], vehicle[4], vehicle[6], vehicle[8], vehicle[10]))
+        parts = None if vehicle is None else vehicle.drawn()
         if fanout.wanted(publisher):
             fanout.emit(publisher, self.markers.build(messages.stamp(ns), snap, snap.distance,
                                                       self.exaggeration, parts))

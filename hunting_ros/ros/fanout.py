@@ -75,7 +75,7 @@ class Fanout:
                 self.outbox.submit()
         else:
             pub.handle.publish_raw(data)
-        name = self._names.get(pub) or self.name(pub)
+        name = self.name(pub)
         self.recorder.write(name, data, self.pacer.log_ns)
         if self.live is not None:
             self.live.log(name, data, self.pacer.now_ns)

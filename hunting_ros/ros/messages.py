@@ -81,6 +81,12 @@ class BogieInstant(tuple):
     __slots__ = ()
     model = "bogie"
 
+    def drawn(self) -> tuple:
+        """What the drawings draw of it (``drawings.py``): the trailing wheelset's and the
+        frame's snapshots.
+        """
+        return self[0], self[2]
+
 
 class CarInstant(tuple):
     """The car's part of an instant: its leading bogie's :class:`BogieInstant` values, then
@@ -90,6 +96,12 @@ class CarInstant(tuple):
 
     __slots__ = ()
     model = "car"
+
+    def drawn(self) -> tuple:
+        """What the drawings draw of it: the leading bogie's trailing wheelset and frame,
+        the trailing bogie's two wheelsets and frame, the car body (snapshots).
+        """
+        return self[0], self[2], self[4], self[6], self[8], self[10]
 
 
 NO_FORCE = Applied()

@@ -40,6 +40,7 @@ from ..model.vehicles.outputs import Snapshot
 from ..model.wheel_rail.sections import Sections
 from .markers import (
     BODY_COLOR,
+    FRAME_COLOR,
     LOAD_SCALE,
     PALETTE,
     RAIL_LENGTH,
@@ -56,7 +57,7 @@ from .markers import (
 TRACK, WHEELSET = "track", "wheelset"
 GREY, BROWN, STEEL, RED, GREEN, ORANGE, WHITE = (
     Color(r=r, g=g, b=b, a=1.0) for r, g, b in PALETTE.values())  # the markers' colours
-FRAME = Color(r=0.2, g=0.45, b=0.8, a=0.6)  # a bogie frame's box
+FRAME = Color(r=FRAME_COLOR.r, g=FRAME_COLOR.g, b=FRAME_COLOR.b, a=FRAME_COLOR.a)
 BODY = Color(r=BODY_COLOR[0], g=BODY_COLOR[1], b=BODY_COLOR[2], a=BODY_COLOR[3])
 IDENTITY = Quaternion(x=0.0, y=0.0, z=0.0, w=1.0)
 # Rx(-90 deg): a cylinder's axis (z) onto the axle's (y); Ry(+90 deg): an arrow's (x) down
