@@ -5,8 +5,11 @@ sim_node holds real time on it.
    (config/dytsi_cooperrider.yaml on DYTSI's RSGEO table, as bench/peer_dytsi.py runs it):
    a decaying one (100 m/s from the input's 0.1 mm) and a hunting one (125 m/s from the
    same: the cycle grows to the flange within the segment), medians of R; beside DYTSI's
-   CPU for the same segments when given (``--dytsi-decaying S --dytsi-hunting S``, from
-   bench/peer_dytsi.sh's timed single-speed runs) and the ratios.
+   CPU for the same segments and the ratios: timed in this run, in turns with the
+   project's (``--dytsi INPUT``: the input folder of bench/peer_dytsi.sh's build, with
+   its InputFiles/peer-one-100.xml and peer-one-125.xml, and the program at
+   ../build/src/DYTSI; run in a scratch copy, CPU from the child's rusage), or given
+   (``--dytsi-decaying S --dytsi-hunting S``, from peer_dytsi.sh's timed runs).
 2. sim_node with that car at 125 m/s (hunting) as ``ros2 run`` starts it, its own process,
    watched by a monitoring process that subscribes raw (counts, does not decode) to every
    output topic, or to the wheelset's rows only (DESIGN.md section 4's table: what a tool
@@ -19,7 +22,8 @@ sim_node holds real time on it.
    about 120 µs a message) measures the probe, not the node.
 
 Run: ``source .ci/env && PYTHONPATH=$PWD python bench/bench_car.py --rsgeo RSGEO.dat
-[--repeats R] [--seconds S] [--dytsi-decaying S] [--dytsi-hunting S]``.
+[--repeats R] [--seconds S] [--dytsi INPUT | --dytsi-decaying S --dytsi-hunting S]
+[--no-node]``.
 """
 
 from __future__ import annotations
@@ -27,8 +31,11 @@ from __future__ import annotations
 import argparse
 import os
 import random
+import shutil
 import statistics
+import subprocess
 import sys
+import tempfile
 from pathlib import Path
 
 os.environ.setdefault("ROS_DOMAIN_ID", str(random.randint(101, 200)))
@@ -42,6 +49,38 @@ from hunting_ros.recording.topics import OUTPUTS  # noqa: E402
 from hunting_ros.ros.qos import subscriber_view  # noqa: E402
 
 SEGMENTS = {"decaying": 100.0, "hunting": 125.0}  # [m/s]
+DYTSI_INPUTS = {"decaying": "peer-one-100", "hunting": "peer-one-125"}  # peer_dytsi.sh's
+
+
+class Dytsi:
+    """DYTSI's single 10 s segments, run in a scratch copy of its input folder."""
+
+    def __init__(self, folder: str) -> None:
+        source = Path(folder).resolve()
+        self.program = source.parent / "build" / "src" / "DYTSI"
+        missing = [str(p) for p in [self.program, source / "RSGEO"] +
+                   [source / "InputFiles" / f"{n}.xml" for n in DYTSI_INPUTS.values()]
+                   if not p.exists()]
+        if missing:
+            raise SystemExit(f"bench_car: --dytsi {folder}: missing {', '.join(missing)} "
+                             "(run bench/peer_dytsi.sh first)")
+        self.scratch = Path(tempfile.mkdtemp(prefix="bench_car_dytsi_"))
+        shutil.copytree(source / "RSGEO", self.scratch / "RSGEO")
+        shutil.copytree(source / "InputFiles", self.scratch / "InputFiles")
+
+    def cpu(self, name: str) -> float:
+        """User + system CPU [s] of DYTSI on the segment ``name`` (decaying, hunting)."""
+        with open(self.scratch / f"{name}.log", "w") as log:
+            child = subprocess.Popen([str(self.program), "-T", "-nt",
+                                      f"InputFiles/{DYTSI_INPUTS[name]}.xml"],
+                                     cwd=self.scratch, stdout=log, stderr=subprocess.STDOUT,
+                                     stdin=subprocess.DEVNULL)
+            _, status, usage = os.wait4(child.pid, 0)
+        code = os.waitstatus_to_exitcode(status)
+        if code != 0:
+            raise SystemExit(f"bench_car: DYTSI failed on {name} (exit {code}; "
+                             f"{self.scratch / f'{name}.log'})")
+        return usage.ru_utime + usage.ru_stime
 
 
 def main() -> None:
@@ -51,23 +90,38 @@ def main() -> None:
     parser.add_argument("--seconds", type=float, default=10.0, help="wall time per node run")
     parser.add_argument("--dytsi-decaying", type=float, help="DYTSI's CPU [s], 10 s at 100 m/s")
     parser.add_argument("--dytsi-hunting", type=float, help="DYTSI's CPU [s], 10 s at 125 m/s")
+    parser.add_argument("--dytsi", metavar="INPUT", help="time DYTSI in this run: its input "
+                        "folder of bench/peer_dytsi.sh's build")
+    parser.add_argument("--no-node", action="store_true", help="part 1 only")
     args = parser.parse_args()
     project = Project(args.rsgeo)
-    dytsi = {"decaying": args.dytsi_decaying, "hunting": args.dytsi_hunting}
+    given = {"decaying": args.dytsi_decaying, "hunting": args.dytsi_hunting}
+    peer = Dytsi(args.dytsi) if args.dytsi else None
     print(f"1. a 10 s segment of the car (RK4, dt {project.stepper.dt:g} s), CPU medians "
-          f"of {args.repeats}:")
+          f"of {args.repeats}" + (", DYTSI timed in turns in this run:" if peer else ":"),
+          flush=True)
     for name, speed in SEGMENTS.items():
-        cpus, amplitude = [], 0.0
+        cpus, theirs, amplitude = [], [], 0.0
         for _ in range(args.repeats):
             _, ys, _, cpu = project.segment(speed, project.start(RAMP_START))
             cpus.append(cpu)
             amplitude = max(abs(ys["Leading Bogie - Leading Wheelset[ID 3]"][-200:]))
+            if peer:
+                theirs.append(peer.cpu(name))
         median = statistics.median(cpus)
         line = (f"   {name:9} {speed:5.1f} m/s: project {median:.3f} s (runs "
                 f"{', '.join(f'{c:.3f}' for c in cpus)}; |y1| last 2 s {1000 * amplitude:.3f} mm)")
-        if dytsi[name]:
-            line += f"; DYTSI {dytsi[name]:.1f} s: {dytsi[name] / median:.0f}x"
-        print(line)
+        if theirs:
+            other = statistics.median(theirs)
+            line += (f"; DYTSI {other:.2f} s (runs {', '.join(f'{c:.2f}' for c in theirs)}):"
+                     f" {other / median:.0f}x")
+        elif given[name]:
+            line += f"; DYTSI {given[name]:.1f} s (given): {given[name] / median:.0f}x"
+        print(line, flush=True)
+    if peer:
+        shutil.rmtree(peer.scratch, ignore_errors=True)
+    if args.no_node:
+        return
     params = dict(model="car", contact="dcc", contact_geometry="rsgeo",
                   rsgeo_file=str(Path(args.rsgeo).resolve()), speed=125.0,
                   **_node_overrides())

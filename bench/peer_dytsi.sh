@@ -146,6 +146,5 @@ if [ "${GYRO:-0}" = 1 ]; then
         --down "$GOUT/down-125-60-5/output.dat" "$GOUT/down-59-55-1/output.dat" || true
 fi
 python3 bench/bench_car.py --rsgeo "$SCRATCH/input/RSGEO/1o40/RSGEO.dat" \
-    --dytsi-decaying "$(cat "$SCRATCH/input/peer-one-100.time")" \
-    --dytsi-hunting "$(cat "$SCRATCH/input/peer-one-125.time")"
+    --dytsi "$SCRATCH/input"  # DYTSI's one-100 and one-125 timed again, in turns
 exit "${status:-0}"

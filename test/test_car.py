@@ -9,7 +9,13 @@ import pytest
 from hunting_ros.model import load_config, simulate
 from hunting_ros.model.solve import linear
 from hunting_ros.model.vehicles.kernels import kernel_for
-from hunting_ros.model.vehicles.layout import TRAILING_BOGIE, CarOut, FrameOut
+from hunting_ros.model.vehicles.layout import (
+    CAR_PARTS,
+    N_CAR_STATE,
+    TRAILING_BOGIE,
+    CarOut,
+    FrameOut,
+)
 from hunting_ros.model.vehicles.layout import BogieState as B
 from hunting_ros.model.vehicles.layout import CarState as C
 from hunting_ros.model.vehicles.pack import pack
@@ -23,6 +29,28 @@ DAMPED = {"primary_lateral_damping": 4e3, "secondary_yaw_damping": 1.66669e5}
 
 def _slot(name: str) -> int:
     return int(B[name]) if name in B.__members__ else int(C[name])
+
+
+def test_the_car_parts_are_its_bodies_slots():
+    """CAR_PARTS (a continuation's run started with one bogie hunting sets the other and
+    the car body at rest by them): the three slices tile the state, each bogie's holds
+    exactly its wheelsets' and frame's slots, the body's the car body's.
+    """
+    slots = {name: set(range(N_CAR_STATE)[CAR_PARTS[name]]) for name in CAR_PARTS}
+    assert set.union(*slots.values()) == set(range(N_CAR_STATE))
+    assert sum(map(len, slots.values())) == N_CAR_STATE
+    assert {_slot(n) for n in BOGIE} <= slots["leading"] and {int(m) for m in B} <= slots[
+        "leading"]
+    assert {_slot(n) for n in TRAILING} == slots["trailing"]
+    assert {int(m) for m in C if m.name.endswith("C")} == slots["body"]
+    from hunting_ros.model.solve.periodic import Flow
+
+    state = np.arange(1.0, N_CAR_STATE + 1.0)
+    rested = Flow(load_config(model="car", contact="dcc")).at_rest(state, ("trailing", "body"))
+    assert np.array_equal(rested != 0.0, [k in slots["leading"] for k in range(N_CAR_STATE)])
+    assert state[0] == 1.0  # a copy
+    with pytest.raises(ValueError, match="parts of a car, not of the bogie"):
+        Flow(load_config(model="bogie", contact="dcc")).at_rest(state[:19], ("body",))
 
 
 @pytest.mark.parametrize("which", [BOGIE, TRAILING])

@@ -226,6 +226,9 @@ def test_cli_writes_json_csv_plot_and_a_table(tmp_path, capsys):
 @pytest.mark.parametrize("argv,needle", [
     (["--speed-min", "50", "--speed-max", "40"], "--speed-max 40 is below --speed-min 50"),
     (["--set", "track_irregularity=erri_low"], "perfect track"),
+    (["--speed-max", "52", "--from-run", "45,55"], "--from-run 55 m/s is outside"),
+    (["--runs-only"], "--runs-only needs --from-run"),
+    (["--from-run", "45:leading"], "one bogie hunting needs --model car (not 2dof)"),
 ])
 def test_cli_bad_requests_are_named(argv, needle, capsys):
     code = cli.main(["continuation", "--model", "2dof", "--contact", "scc", "--no-progress",
@@ -387,6 +390,76 @@ def test_saturated_3dof_folds_and_the_bistability_they_imply():
         ends[factor] = float(np.abs(run.states[-len(run.t) // 20:, State.Y]).max())
     assert ends[0.8] < 0.5 * unstable.amplitude_y
     assert abs(ends[1.2] / stable_amplitude - 1.0) < 0.02, (ends, stable_amplitude)
+
+
+def test_a_branch_from_a_run_meets_the_hopf_branchs_folds(capsys):
+    """``from_runs``: the saturated 3dof (above) from the cycle a run settles on at
+    52.5 m/s from 11 mm, followed down: it is the stable large cycle the Hopf point's
+    branch reaches past its lower fold (same amplitude there to 0.5 %), and it passes both
+    folds where that branch found them (to 0.005 m/s), up the unstable cycles between them,
+    then down the small stable ones until it nears the Hopf point; each fold is summarised
+    once. Before the tangent's turn was bounded it stepped over the upper fold (0.23 mm
+    wide) and reported a false one at 51.70. Below a supercritical Hopf point a run comes
+    to rest: a branch with no points that says so.
+    """
+    config = seed(model="3dof", contact="scc", axle_load=0.0, creep_law="shen_hedrick_elkins",
+                  friction_coefficient=0.15)
+    branches = continue_case(config, 30.0, 53.0, from_runs=(52.5,))
+    main, down, up = branches
+    assert [b.label for b in (down, up)] == ["run at 52.5 m/s, down", "run at 52.5 m/s, up"]
+    first = down.points[0]
+    assert first.speed == 52.5 and first.stable and first.amplitude_y > 5e-4
+    large = sorted((p for p in main.points if p.amplitude_y > 5e-4), key=lambda p: p.speed)
+    assert abs(first.amplitude_y / np.interp(52.5, [p.speed for p in large],
+                                             [p.amplitude_y for p in large]) - 1) < 5e-3
+    hopf_folds = sorted(s.speed for s in main.specials if s.kind == "fold")
+    run_folds = sorted(s.speed for s in down.specials if s.kind == "fold")
+    assert len(hopf_folds) == len(run_folds) == 2
+    assert np.abs(np.subtract(hopf_folds, run_folds)).max() < 0.005, (hopf_folds, run_folds)
+    assert down.message.startswith("near the Hopf point")
+    assert abs(down.points[-1].speed - summarise(branches)["hopf_speed"]) < 0.1
+    assert not any(p.stable for p in down.points if run_folds[0] < p.speed < run_folds[1]
+                   and 2.5e-4 < p.amplitude_y < 9e-4)
+    assert up.points[-1].speed > 53.0 and all(p.stable for p in up.points)
+    summary = summarise(branches)
+    assert len(summary["fold_speeds"]) == 2
+    assert summary["nonlinear_critical_speed"] == round(min(hopf_folds), 4)
+    (rest,) = continue_case(seed(model="3dof"), 30.0, 70.0, from_runs=(50.0,))[1:]
+    assert rest.success and not rest.points and "came to rest" in rest.message
+
+
+def test_distance_to_a_branch_path():
+    """The retrace check's distance (continuation._distance_to_path): to the nearest
+    segment of the polyline, its ends included, in any dimension.
+    """
+    from hunting_ros.analysis.continuation import _distance_to_path
+
+    path = [np.array([0.0, 0.0, 0.0]), np.array([1.0, 0.0, 0.0]), np.array([1.0, 2.0, 0.0])]
+    assert _distance_to_path(np.array([0.5, 0.3, 0.0]), path) == pytest.approx(0.3)
+    assert _distance_to_path(np.array([1.4, 1.0, 0.0]), path) == pytest.approx(0.4)
+    assert _distance_to_path(np.array([-3.0, 0.0, 4.0]), path) == pytest.approx(5.0)
+    assert _distance_to_path(np.array([1.0, 1.0, 0.0]), path) == 0.0
+    assert _distance_to_path(np.array([2.0, 0.0, 0.0]), path[:1]) == 2.0
+
+
+@pytest.mark.parametrize("only", [False, True])
+def test_cli_from_run_prints_the_branches_it_followed(only, tmp_path, capsys):
+    """``--from-run 65``: the seed's 3dof, supercritical at 60.90 m/s, from its stable cycle
+    at 65 m/s down to the Hopf point's neighbourhood and up out of the range; with
+    ``--runs-only`` the Hopf point's branch is not followed but its speed still reported.
+    """
+    code = cli.main(["continuation", "--model", "3dof", "--contact", "dcc", "--speed-min",
+                     "55", "--speed-max", "66", "--from-run", "65", "--no-progress",
+                     "--json", str(tmp_path / "c.json")] + ["--runs-only"] * only)
+    assert code == 0
+    text = capsys.readouterr().out
+    assert "run at 65 m/s, down:" in text and "near the Hopf point" in text
+    assert "run at 65 m/s, up:" in text and "speed range left" in text
+    (case,) = json.loads((tmp_path / "c.json").read_text())
+    main, down, up = case["branches"]
+    assert abs(case["hopf_speed_mps"] - 60.90) < 0.01
+    assert (len(main["points"]) == 0) == only
+    assert abs(down["points"][-1]["speed_mps"] - 60.90) < 0.2  # 0.1 mm at 61.07 m/s
 
 
 def test_sweep_both_methods_overlays_and_keeps_both_results(tmp_path, capsys):

@@ -7,7 +7,10 @@ Phi(u, T, V) - u = 0 and the phase condition y_dot(0) = 0 (the orbit starts wher
 extreme). The branch is followed in V by pseudo-arclength continuation (predictor along
 the tangent, Newton corrector orthogonal to it, step adapted to the corrector's
 convergence) in scaled variables (mm, mrad, cm/s, 0.1 s, m/s). It starts at the Hopf point
-from the critical eigenvector with a 0.1 mm amplitude. The Jacobian is by forward
+from the critical eigenvector with a 0.1 mm amplitude, or (``from_runs``) from the cycle a
+run settles on at a given speed from the sweep's large disturbance, followed both ways: the
+large cycle, which on a car need not be joined to the Hopf point's branch within a range
+the shooting can afford (docs/ANALYSIS.md). The Jacobian is by forward
 differences of whole periods; its first block plus the identity is the monodromy matrix,
 whose eigenvalues are the Floquet multipliers (the one nearest 1 along the flow is the
 trivial one and is reported apart). Special points are found by sign changes between
@@ -30,10 +33,12 @@ from dataclasses import replace
 
 import numpy as np
 
-from ..model.config.params import Config, from_flat, to_flat
+from ..model.config.params import Config, ParameterError, from_flat, to_flat
+from ..model.solve.integrate import trace
 from ..model.solve.linear import HopfSearch, hopf_speed
 from ..model.solve.periodic import Flow
 from .results import Branch, ContinuationCase, CyclePoint, SpecialPoint, lifted
+from .steady import crossing_frequency
 from .tasks import run_tasks
 
 START_AMPLITUDE = 1e-4  # [m] of y on the first cycle beside the Hopf point
@@ -49,6 +54,17 @@ RESIDUAL_TOL = 1e-6  # (scaled units: about 1 nm)
 LOCATE_TOL = 0.002  # [m/s] special points located to this
 BRANCH_MIN_SLOPE = 0.01  # |dV/ds| of the unit tangent (scaled) a branch point needs on both
 # sides: the branch moves in V through it
+MAX_TURN = math.cos(math.radians(30.0))  # a step whose tangent turns more than this is halved
+MIN_TURN_STEP = 1e-3  # (down to this step, scaled units)
+RUN_Y0 = 0.011  # [m] of y where a run starting a branch begins: the sweep's large disturbance
+# (sweep.BRANCH_Y0["large"], in flange contact)
+RUN_SETTLE = 30.0  # [s] it runs before its cycle is taken (the frequency from its 2nd half)
+RUN_SAMPLE = 1e-3  # [s] its recording interval
+RUN_DECELERATION = 0.5  # [m/s^2] from the range's top to its speed (sweep.RAMP_FAST's)
+HUNTING = ("all", "leading", "trailing")  # which bogies of a car hunt when a run starts
+RUN_DECAYING = 0.9  # its last quarter's max |y| below this times the third's: coming to rest
+RETRACE_AFTER = 3  # points past a fold: if the last lies on the branch's path before the fold
+RETRACE_TOL = 0.01  # (closer than this, scaled units) the branch turned back on itself there
 STABILITY_TESTS = ("period_doubling", "torus", "branch_point")  # read off the multipliers:
 # sought only
 # between cycles whose monodromy is accurate (CyclePoint.resolved)
@@ -130,11 +146,13 @@ class Continuation:
         k = int(np.argmin(np.abs(values - 1.0)))
         orbit, normal_min = self.flow.orbit(u, period, speed, loads=True)
         amp_y = float(np.abs(orbit[:, self.flow.y]).max())
+        ys = list(getattr(self.flow, "wheelset_ys", None) or (self.flow.y,))
         return CyclePoint(speed, period, 1.0 / period, amp_y,
                           float(np.abs(orbit[:, self.flow.yaw]).max()),
                           np.delete(values, k), complex(values[k]),
                           flange=bool(amp_y > self.flow.delta), state=u, tangent=tangent,
-                          wheel_lift=lifted(normal_min))
+                          wheel_lift=lifted(normal_min),
+                          amplitude_wheelsets=float(np.abs(orbit[:, ys]).max()))
 
     # ----- starting -----
     def start_at_hopf(self, hopf: float) -> tuple[CyclePoint, SpecialPoint] | None:
@@ -173,11 +191,73 @@ class Continuation:
         w, jac, _ = solved
         return self._point(w, jac, self._tangent(jac, row))
 
+    def cycle_near(self, u: np.ndarray, period: float, speed: float) -> CyclePoint | None:
+        """The period-1 cycle nearest the state ``u`` of a run (``period`` its guess) at
+        fixed ``speed``: the run's state carried on to its next section (y at its maximum,
+        y_dot = 0) over one guessed period, then solved by :meth:`start_from`.
+        """
+        orbit = self.flow.orbit(u, period, speed, samples=200)
+        vy = orbit[:, self.flow.vy]
+        cross = np.nonzero((vy[:-1] > 0.0) & (vy[1:] <= 0.0))[0]
+        start = (orbit[cross[0] + 1] if cross.size
+                 else orbit[int(np.argmax(orbit[:, self.flow.y]))])
+        return self.start_from(start, period, speed)
+
+    def start_from_run(self, speed: float, top: float | None = None, hunting: str = "all",
+                       settle: float = RUN_SETTLE) -> tuple[CyclePoint | None, str]:
+        """The cycle a run settles on at ``speed``, or None and why not (of a ``Flow`` of a
+        config: its perfect track and own creep law): from y = RUN_Y0 ``settle`` seconds
+        at ``top`` (default ``speed``), down at RUN_DECELERATION to ``speed`` (the
+        one-run method's way onto the large cycle), then ``settle`` seconds there; a car
+        with ``hunting`` "leading" or "trailing" has its other bogie and its body set at
+        rest where the deceleration ends: the branch on which one bogie hunts, if the
+        run stays on it.
+        """
+        if hunting not in HUNTING:
+            raise ParameterError(f"hunting {hunting!r}: one of {', '.join(HUNTING)}")
+        if hunting != "all" and self.flow.config.options.model != "car":
+            raise ParameterError(f"hunting {hunting!r}: one bogie hunting is the car's "
+                                 f"(model car), not the {self.flow.config.options.model}'s")
+        top = speed if top is None else max(top, speed)
+        start = trace(self.flow.config.replace(speed=top), settle, RUN_SAMPLE, RUN_Y0)
+        state = start.state
+        if start.success and top > speed:
+            state = trace(self.flow.config.replace(speed=top), (top - speed) / RUN_DECELERATION,
+                          RUN_SAMPLE, state=state, speed_rate=-RUN_DECELERATION).state
+        if hunting != "all":
+            state = self.flow.at_rest(state, ("trailing" if hunting == "leading" else
+                                              "leading", "body"))
+        run = trace(self.flow.config.replace(speed=speed), settle, RUN_SAMPLE, state=state)
+        if not (start.success and run.success):
+            return None, f"the run from {RUN_Y0 * 1e3:g} mm at {top:g} m/s failed"
+        half, last = len(run.y) // 2, 3 * len(run.y) // 4
+        before, after = (float(np.abs(run.y[half:last]).max()),
+                         float(np.abs(run.y[last:]).max()))
+        frequency = crossing_frequency(run.y[half:], run.vy[half:], RUN_SAMPLE, floor=1e-5)
+        if not frequency or after < RUN_DECAYING * before:
+            return None, (f"no cycle: the run at {speed:g} m/s came to rest (max|y| "
+                          f"{1e3 * before:.3g} then {1e3 * after:.3g} mm over the last "
+                          f"quarters of {settle:g} s)")
+        point = self.cycle_near(self.flow.reduce(run.state), 1.0 / frequency, speed)
+        if point is None:
+            return None, (f"the cycle of the run at {speed:g} m/s ({frequency:.3f} Hz) did "
+                          "not converge")
+        return point, ""
+
     # ----- following -----
-    def follow(self, first: CyclePoint, label: str, multiple: int = 1) -> Branch:
-        """Continue from ``first`` (with its tangent) until the speed range ends."""
+    def follow(self, first: CyclePoint, label: str, multiple: int = 1,
+               floor: float = 0.0) -> Branch:
+        """Continue from ``first`` (with its tangent) until the speed range ends, or (a
+        branch from a run) its cycles' max |y| falls below ``floor`` [m]: there it nears
+        the Hopf point, whose own branch starts at START_AMPLITUDE; followed on, it would
+        pass through the centred motion onto the same cycles half a period on, and round
+        its loop again.
+        """
         points, specials = [first], []
         w = self._pack(first)
+        path = [w]  # the points' scaled unknowns
+        fold_at = specials_at = None  # how many points and specials the branch had when it
+        #                              last folded
         tangent = first.tangent
         step = self.step
         message = "speed range left"
@@ -193,6 +273,9 @@ class Continuation:
                 continue
             w_new, jac, iterations = solved
             new_tangent = self._tangent(jac, tangent)
+            if new_tangent @ tangent < MAX_TURN and step > MIN_TURN_STEP:
+                step *= 0.5  # the branch turned sharply within the step: a fold may lie
+                continue  # inside it, narrower than the step, and be stepped over
             point = self._point(w_new, jac, new_tangent)
             if (point.amplitude_y < COLLAPSED * START_AMPLITUDE
                     and points[-1].amplitude_y > 2.0 * COLLAPSED * START_AMPLITUDE):
@@ -201,16 +284,32 @@ class Continuation:
                     message = f"corrector failed at {points[-1].speed:.3f} m/s"
                     break
                 continue
-            specials += self._specials_between(points[-1], point, w, tangent)
+            found = self._specials_between(points[-1], point, w, tangent)
+            specials += found
+            if any(f.kind == "fold" for f in found):
+                fold_at, specials_at = len(points), len(specials)
             points.append(point)
+            path.append(w_new)
             if self.progress:
                 self.progress(point.speed)
             w, tangent = w_new, new_tangent
+            if (fold_at is not None and len(points) - fold_at >= RETRACE_AFTER
+                    and _distance_to_path(w_new, path[:fold_at]) < RETRACE_TOL):
+                fold = next(f for f in reversed(specials) if f.kind == "fold")
+                points, specials = points[:fold_at], specials[:specials_at]
+                message = (f"turned back onto its own cycles at the fold at {fold.speed:.3f} "
+                           "m/s (a multiplier at +1 there; the other branch through it not "
+                           "resolved by the shooting): the retraced cycles dropped")
+                break
             step = min(self.step_max, step * (1.5 if iterations <= 3 else 0.7))
             if not self.speed_min <= point.speed <= self.speed_max:
                 break
             if point.amplitude_y > self.flow.max_amplitude:
                 message = f"amplitude beyond {self.flow.max_amplitude:g}"
+                break
+            if point.amplitude_wheelsets < floor:
+                message = (f"near the Hopf point: every wheelset's max|y| below "
+                           f"{1e3 * floor:g} mm at {point.speed:.3f} m/s")
                 break
         else:
             message = "point budget used"
@@ -309,28 +408,102 @@ class Continuation:
         return self._point(w2, jac2, self._tangent(jac2, row))
 
 
+def _distance_to_path(w: np.ndarray, path: Sequence[np.ndarray]) -> float:
+    """Distance from ``w`` to the polyline through ``path`` (scaled units)."""
+    best = math.inf
+    for a, b in zip(path[:-1], path[1:]):
+        d = b - a
+        t = min(max(float((w - a) @ d / (d @ d)), 0.0), 1.0) if d @ d > 0 else 0.0
+        best = min(best, float(np.linalg.norm(w - a - t * d)))
+    if len(path) == 1:
+        best = float(np.linalg.norm(w - path[0]))
+    return best
+
+
 def continue_case(config: Config, speed_min: float, speed_max: float,
                   period_two: bool = True, step_max: float = 0.5,
                   progress: Callable[[float], None] | None = None,
-                  found: HopfSearch | None = None) -> list[Branch]:
-    """The hunting branch from the Hopf point (and period-2 branches born on it).
+                  found: HopfSearch | None = None, from_runs: Sequence = (),
+                  travelled: Callable[[float], None] | None = None,
+                  hopf_branch: bool = True) -> list[Branch]:
+    """The hunting branch from the Hopf point (and period-2 branches born on it), then the
+    branches through the cycles runs settle on at the speeds ``from_runs`` (each a speed,
+    or (speed, "leading" | "trailing"): a car with one bogie hunting; :func:`from_run`).
 
+    :param progress: called with the speed of each new point of the Hopf point's branches
     :param found: the model's own Hopf point (``hopf_speed(config, own_law=True)``) if the
         caller has it
+    :param travelled: called with the speed travelled (|dV|) at each new point of the
+        branches from runs, which go down and up
+    :param hopf_branch: False: the branches from runs only (the Hopf point's speed is still
+        found and reported; its branch is a first branch with no points that says so)
     """
     found = found or hopf_speed(config, own_law=True)  # the followed model's own Hopf point
     if found.speed is None:  # a result (no hunting in the scan), not a failure
-        return [Branch("period 1", 1, True, f"no Hopf point: {found.message}", (), ())]
-    if found.speed > speed_max:
-        return [Branch("period 1", 1, True, f"the Hopf point ({found.speed:.2f} m/s) is "
+        main = [Branch("period 1", 1, True, f"no Hopf point: {found.message}", (), ())]
+    elif not hopf_branch:
+        hopf = SpecialPoint("hopf", found.speed, 1.0 / found.frequency, 0.0)
+        main = [Branch("period 1", 1, True, f"the Hopf point ({found.speed:.2f} m/s): its "
+                       "branch not followed (asked)", (hopf,), ())]
+    elif found.speed > speed_max:
+        main = [Branch("period 1", 1, True, f"the Hopf point ({found.speed:.2f} m/s) is "
                        f"above the speed range's end ({speed_max:g} m/s)", (), ())]
+    else:
+        main = _from_hopf(config, found.speed, speed_min, speed_max, period_two, step_max,
+                          progress)
+    return main + [b for speed, hunting in map(run_start, from_runs)
+                   for b in from_run(config, speed, speed_min, speed_max, step_max,
+                                     travelled, hunting)]
+
+
+def run_start(start: float | tuple[float, str]) -> tuple[float, str]:
+    """A ``from_runs`` entry as (speed, which bogies hunt): a speed alone is ("all")."""
+    return (float(start), "all") if isinstance(start, (int, float)) else (
+        float(start[0]), str(start[1]))
+
+
+def from_run(config: Config, speed: float, speed_min: float, speed_max: float,
+             step_max: float = 0.5, travelled: Callable[[float], None] | None = None,
+             hunting: str = "all") -> list[Branch]:
+    """The branch through the cycle a run settles on at ``speed`` (from the large
+    disturbance at ``speed_max``, brought down; ``hunting``: which bogies of a car hunt,
+    :meth:`Continuation.start_from_run`), followed down in speed and up (two branches:
+    "run at V m/s, down" and "..., up", "run at V m/s, leading bogie hunting, down" ...;
+    one branch with no points and the reason if no cycle was found there).
+    """
+    label = f"run at {speed:g} m/s" + ("" if hunting == "all" else f", {hunting} bogie "
+                                         "hunting")
+    if not speed_min <= speed <= speed_max:
+        raise ParameterError(f"from_runs: {speed:g} m/s is outside the speed range "
+                             f"{speed_min:g}-{speed_max:g} m/s")
+    last = [speed]
+
+    def moved(v: float) -> None:
+        if travelled:
+            travelled(abs(v - last[0]))
+        last[0] = v
+    cont = Continuation(config, speed_min, speed_max, step_max=step_max, progress=moved)
+    first, why = cont.start_from_run(speed, speed_max, hunting)
+    if first is None:  # at rest: a result (no cycle to follow); else a failure
+        return [Branch(label, 1, "came to rest" in why, why, (), ())]
+    down = cont.follow(replace(first, tangent=-first.tangent), f"{label}, down",
+                       floor=START_AMPLITUDE)
+    last[0] = speed
+    up = cont.follow(first, f"{label}, up", floor=START_AMPLITUDE)
+    return [down, up]
+
+
+def _from_hopf(config: Config, hopf_speed_: float, speed_min: float, speed_max: float,
+               period_two: bool, step_max: float,
+               progress: Callable[[float], None] | None) -> list[Branch]:
+    """The branch from the Hopf point at ``hopf_speed_`` and the period-2 branches on it."""
     # the branch is followed from the Hopf point even if it lies below the range
-    cont = Continuation(config, min(speed_min, found.speed - 1.0), speed_max,
+    cont = Continuation(config, min(speed_min, hopf_speed_ - 1.0), speed_max,
                         step_max=step_max, progress=progress)
-    started = cont.start_at_hopf(found.speed)
+    started = cont.start_at_hopf(hopf_speed_)
     if started is None:
         return [Branch("period 1", 1, False, "no first cycle converged beside the Hopf "
-                       f"point at {found.speed:.2f} m/s", (), ())]
+                       f"point at {hopf_speed_:.2f} m/s", (), ())]
     first, hopf = started
     main = cont.follow(first, "period 1")
     main = replace(main, specials=(hopf, *main.specials))
@@ -387,8 +560,12 @@ def summarise(branches: Sequence[Branch]) -> dict:
         candidates = []  # ended below unstable: lower than any found (docstring)
 
     def speeds(kind: str) -> tuple[float, ...]:
-        return tuple(round(s.speed, 4) for b in branches for s in b.specials
-                     if s.kind == kind)
+        found: list[SpecialPoint] = []  # a point found on two branches (a fold of the
+        for s in (s for b in branches for s in b.specials if s.kind == kind):  # Hopf
+            if not any(abs(s.speed - f.speed) < 5 * LOCATE_TOL  # point's branch met again
+                       and abs(s.amplitude_y - f.amplitude_y) < 1e-5 for f in found):
+                found.append(s)  # from a run) is listed once
+        return tuple(round(s.speed, 4) for s in found)
     flange = speeds("flange_onset")
     unresolved = [p.speed for b in branches for p in b.points if not p.resolved]
     lifts = [p.speed for b in branches for p in b.points if not p.loaded]
@@ -411,9 +588,13 @@ def summarise(branches: Sequence[Branch]) -> dict:
 
 def run_continuation(flat: dict, model: str, contact: str, axle_load: float,
                      speed_min: float, speed_max: float, period_two: bool = True,
-                     progress: Callable[[float], None] | None = None) -> ContinuationCase:
+                     progress: Callable[[float], None] | None = None,
+                     from_runs: Sequence = (),
+                     travelled: Callable[[float], None] | None = None,
+                     hopf_branch: bool = True) -> ContinuationCase:
     """One case on plain arguments (for local processes or Dask, like the sweep's
-    points), on the seed's perfect track.
+    points), on the seed's perfect track (``progress``, ``from_runs``, ``travelled``,
+    ``hopf_branch``: as :func:`continue_case`'s).
     """
     config = from_flat({**flat, "model": model, "contact": contact, "axle_load": axle_load,
                         "track_irregularity": "none"})
@@ -421,7 +602,8 @@ def run_continuation(flat: dict, model: str, contact: str, axle_load: float,
     # what `critical-speed` reports (the linear law's linearisation, MODEL.md 11)
     linear = own if config.creep.creep_law == "linear" else hopf_speed(config)
     branches = continue_case(config, speed_min, speed_max, period_two, progress=progress,
-                             found=own)
+                             found=own, from_runs=from_runs, travelled=travelled,
+                             hopf_branch=hopf_branch)
     return ContinuationCase(model, contact, axle_load, config.creep.creep_law,
                             config.creep.friction_coefficient, speed_min, speed_max,
                             config.operating.time_step, linear.speed, **summarise(branches),
@@ -431,31 +613,42 @@ def run_continuation(flat: dict, model: str, contact: str, axle_load: float,
 def continuation_cases(cases: Sequence[tuple[str, str, float]], config: Config,
                        speed_min: float, speed_max: float, jobs: int = 1,
                        scheduler: str | None = None, period_two: bool = True,
-                       progress: Callable[[float, float], None] | None = None
+                       progress: Callable[[float, float], None] | None = None,
+                       from_runs: Sequence = (), hopf_branch: bool = True
                        ) -> list[ContinuationCase]:
     """Every (model, contact, axle load) case, serially (``progress(advance, total)`` called
-    with the speed advanced along each branch, total the speed range times the cases), on
-    ``jobs`` processes or on a Dask scheduler (one range's worth as each case ends);
-    results in case order.
+    with the speed advanced along each branch, total the speed range times the cases and
+    the branches: the Hopf point's, and one for each of ``from_runs``, whose speed travelled
+    down and up counts up to one range), on ``jobs`` processes or on a Dask scheduler (one
+    case's worth as each case ends); results in case order.
     """
     flat = to_flat(config)
     span = speed_max - speed_min
-    total = span * len(cases)
+    per_case = span * (int(hopf_branch) + len(from_runs))
+    total = per_case * len(cases)
     if jobs <= 1 and not scheduler:
         results = []
         for case in cases:
-            reached = [speed_min]
+            reached, went = [speed_min], [0.0]
 
             def advance(speed: float, reached=reached) -> None:
                 if progress and speed > reached[0]:
                     progress(min(speed, speed_max) - reached[0], total)
                     reached[0] = min(speed, speed_max)
+
+            def travel(dv: float, went=went) -> None:
+                step = min(dv, span * len(from_runs) - went[0])
+                if progress and step > 0.0:
+                    progress(step, total)
+                    went[0] += step
             results.append(run_continuation(flat, *case, speed_min, speed_max, period_two,
-                                            advance))
+                                            advance, tuple(from_runs), travel,
+                                            hopf_branch))
             if progress:
-                progress(speed_max - reached[0], total)
+                progress(per_case - (reached[0] - speed_min) * hopf_branch - went[0], total)
         return results
-    tasks = [(run_continuation, (flat, *case, speed_min, speed_max, period_two))
+    tasks = [(run_continuation, (flat, *case, speed_min, speed_max, period_two, None,
+                                 tuple(from_runs), None, hopf_branch))
              for case in cases]
     return run_tasks(tasks, jobs, scheduler,
-                     (lambda n: progress(n * span, total)) if progress else None)
+                     (lambda n: progress(n * per_case, total)) if progress else None)

@@ -222,6 +222,8 @@ def continuation_table(results: Sequence[ContinuationCase]) -> str:
                      f"{_speed(rounded(c.flange_onset_speed))}  points "
                      f"{sum(len(b.points) for b in c.branches)}: {main.message}"
                      + _unresolved(c) + _wheel_lift(c))
+        lines += [f"{c.label:22} {b.label}: {len(b.points)} points, {b.message}"
+                  for b in c.branches[1:]]
     lines.append("")
     lines.append(f"{'case':22} {'branch':26} {'special point':16} {'V [m/s]':>8} "
                  f"{'period [s]':>10} {'max|y| [mm]':>11}")

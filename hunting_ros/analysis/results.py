@@ -269,6 +269,8 @@ class CyclePoint(Record):
     tangent: np.ndarray | None = None  # of the branch at this point (scaled units)
     # a wheel unloaded (N <= 0) LIFTED_SHARE of the orbit (None: not known, read from JSON)
     wheel_lift: bool | None = None
+    # max |y| of any wheelset over the orbit [m] (a bogie's, a car's; None: read from JSON)
+    amplitude_wheelsets: float | None = None
 
     @property
     def stable(self) -> bool:

@@ -229,12 +229,7 @@ def floquet_verdict(cont, u: np.ndarray, period: float, speed: float) -> str:
     are a mode still decaying, or growing slowly onto the cycle), "not converged" if no
     period-1 cycle was found.
     """
-    flow = cont.flow
-    orbit = flow.orbit(u, period, speed, samples=200)
-    vy = orbit[:, flow.vy]
-    cross = np.nonzero((vy[:-1] > 0.0) & (vy[1:] <= 0.0))[0]
-    start = orbit[cross[0] + 1] if cross.size else orbit[int(np.argmax(orbit[:, flow.y]))]
-    point = cont.start_from(start, period, speed)
+    point = cont.cycle_near(u, period, speed)
     if point is None:
         return "not converged"
     real = point.multipliers[np.abs(point.multipliers.imag) < 1e-7].real

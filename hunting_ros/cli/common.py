@@ -326,13 +326,26 @@ def continuation_run(args: argparse.Namespace, config, sweeps: list) -> int:
 
     check_speed_range(args)
     perfect_track_only(args, "continuation follows periodic orbits of")
+    from_runs = tuple(getattr(args, "from_run", None) or ())
+    outside = [v for v, _ in from_runs if not args.speed_min <= v <= args.speed_max]
+    if outside:
+        raise ParameterError(f"--from-run {outside[0]:g} m/s is outside --speed-min "
+                             f"{args.speed_min:g} to --speed-max {args.speed_max:g}")
+    one_bogie = [f"{v:g}:{which}" for v, which in from_runs if which != "all"]
+    if one_bogie and args.model != ["car"]:
+        raise ParameterError(f"--from-run {one_bogie[0]}: one bogie hunting needs --model "
+                             f"car (not {','.join(args.model)})")
+    hopf_branch = not getattr(args, "runs_only", False)
+    if not hopf_branch and not from_runs:
+        raise ParameterError("--runs-only needs --from-run: no branch would be followed")
     if sweeps and getattr(args, "csv", None) == STDOUT:
         raise ParameterError("--csv - with both methods would write two tables; give a file "
                              "name (the continuation's goes beside it, *_continuation.csv)")
     with progress(args, "continuation", unit="m/s") as bar:
         results = continuation_cases(cases(args), config, args.speed_min, args.speed_max,
                                      args.jobs, args.scheduler,
-                                     not getattr(args, "no_period_two", False), bar)
+                                     not getattr(args, "no_period_two", False), bar,
+                                     from_runs, hopf_branch)
     say(args, continuation_table(results))
     if sweeps:  # both methods: the sweep's objects, each with its continuation
         write_json(args, [SweepWithContinuation(r, c).to_json()

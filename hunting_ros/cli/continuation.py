@@ -13,9 +13,11 @@ from .common import (
     add_outputs,
     add_work,
     cases,
+    comma_list,
     config_of,
     continuation_run,
     equivalent_cone_ok,
+    positive,
     progress,
     say,
     sibling,
@@ -42,12 +44,32 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
              "along each branch)")
     parser.add_argument("--no-period-two", action="store_true",
                         help="do not follow period-2 branches from period doublings")
+    parser.add_argument("--from-run", type=comma_list("run start", run_start), default=[],
+                        metavar="V[:BOGIE],...", help="also follow, down and up in speed, the "
+                        "cycle a run settles on at each speed V [m/s] (30 s from 11 mm at "
+                        "--speed-max, down at 0.5 m/s^2 to V, 30 s there): the large cycle, "
+                        "where it is not joined to the Hopf point's branch within the range "
+                        "(a car); V:leading or V:trailing (a car): the other bogie and the car "
+                        "body set at rest at V first, the branch where one bogie hunts")
+    parser.add_argument("--runs-only", action="store_true", help="with --from-run: follow "
+                        "only those branches (the Hopf speed is still found and reported)")
     add_outputs(parser, json_help="write every branch and point as JSON",
                 csv_help="write one row per cycle as CSV",
                 plot_help="write the bifurcation diagram as PNG")
     parser.add_argument("--sweep-json", metavar="FILE", help="overlay the points of a "
                         "`hunting sweep --json` file on the plot")
     add_equivalent_cone(parser)
+
+
+def run_start(text: str) -> tuple[float, str]:
+    """A --from-run entry: V or V:leading / V:trailing."""
+    from ..analysis.continuation import HUNTING
+
+    speed, _, which = text.partition(":")
+    which = which.strip() or "all"
+    if which not in HUNTING:
+        raise argparse.ArgumentTypeError(f"{text!r}: V, V:leading or V:trailing")
+    return positive(speed), which
 
 
 def _load_sweep_json(path: str) -> list:

@@ -20,7 +20,7 @@ import numpy as np
 from ..config.packed import P
 from ..config.params import Config
 from ..vehicles.kernels import kernel_for
-from ..vehicles.layout import Out, State
+from ..vehicles.layout import CAR_PARTS, Out, State
 from ..vehicles.pack import pack
 from ..wheel_rail.kernel_table import kernel_geometry
 from .linear import equilibrium, jacobian, perfect_track, reduced_states
@@ -78,7 +78,8 @@ class Flow:
     with these): ``n``, ``scales`` (n), ``period_scale``, ``speed_scale``, the indices
     ``y`` (amplitude measure), ``yaw`` and ``vy`` (phase condition u[vy] = 0), ``delta``
     (flange clearance, inf for none), ``max_amplitude``, ``__call__``, ``orbit``,
-    ``equilibrium`` and ``hopf_mode``.
+    ``equilibrium`` and ``hopf_mode``; optionally ``wheelset_ys`` (every wheelset's y) and,
+    for branches from runs, ``config``.
 
     :param config: the wheelset, with its creep law (its track is ignored: the perfect
         one is used)
@@ -103,8 +104,21 @@ class Flow:
         self.y = self.states.index(State.Y)
         self.yaw = self.states.index(State.YAW)
         self.vy = self.states.index(State.VY)
+        self.wheelset_ys = tuple(i for i, name in enumerate(self.labels)  # every wheelset's y
+                                 if name == "y" or (name[0] == "y" and name[1:].isdigit()))
         self.scales = np.array([scale_of(name) for name in self.labels])
         self.kernel = kernel_for(config)
+
+    def at_rest(self, state: np.ndarray, parts: tuple[str, ...]) -> np.ndarray:
+        """A copy of the car's full ``state`` with its ``parts`` (of "leading", "trailing",
+        "body": layout.CAR_PARTS) at rest on the centre line.
+        """
+        if self.config.options.model != "car":
+            raise ValueError(f"at_rest: parts of a car, not of the {self.config.options.model}")
+        out = np.array(state, dtype=float)
+        for part in parts:
+            out[CAR_PARTS[part]] = 0.0
+        return out
 
     def reduce(self, state: np.ndarray) -> np.ndarray:
         """The reduced state of a full one."""

@@ -203,6 +203,11 @@ class CarState(IntEnum):
 
 
 N_CAR_STATE = 39
+CAR_PARTS = {  # the car's state slots by body group (a run started with one bogie hunting)
+    "leading": slice(0, N_BOGIE_STATE),  # the leading bogie (its wheelsets and frame)
+    "trailing": slice(N_BOGIE_STATE, int(CarState.YC)),
+    "body": slice(int(CarState.YC), N_CAR_STATE),
+}
 TRAILING_BOGIE = N_BOGIE_OUT  # the trailing bogie's outputs: the bogie's from this offset
 #                               (its two Out blocks, then its FrameOut slots)
 
