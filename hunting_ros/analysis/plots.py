@@ -200,14 +200,15 @@ def continuation_figure(cases: Sequence[ContinuationCase], path: str | Path, tit
         else:  # stable equilibrium over the whole range: say so in the legend
             amp.plot([min(speeds_all), max(speeds_all)], [0, 0], "-", color=colour, lw=1.5,
                      label=f"{label}: no Hopf point in range")
+        labelled = hopf is None  # the legend names the case once (on its first line drawn)
         for b, branch in enumerate(case.branches):
             pts = [p for p in branch.points if case.speed_min <= p.speed <= case.speed_max]
-            for k, run in enumerate(_runs(pts)):
+            for run in _runs(pts):
                 style = "-" if run[0].stable else "--"
                 v = [p.speed for p in run]
                 amp.plot(v, [1000 * p.amplitude_y for p in run], style, color=colour,
-                         lw=1.6 if b == 0 else 1.0,
-                         label=label if b == 0 and k == 0 else None)
+                         lw=1.6 if b == 0 else 1.0, label=None if labelled else label)
+                labelled = True
                 freq.plot(v, [p.frequency for p in run], style, color=colour, lw=1.2)
                 mult.plot(v, [p.largest_multiplier for p in run], style, color=colour, lw=1.2)
             for s in branch.specials:
