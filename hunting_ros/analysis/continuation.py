@@ -63,8 +63,9 @@ RUN_SAMPLE = 1e-3  # [s] its recording interval
 RUN_DECELERATION = 0.5  # [m/s^2] from the range's top to its speed (sweep.RAMP_FAST's)
 HUNTING = ("all", "leading", "trailing")  # which bogies of a car hunt when a run starts
 RUN_DECAYING = 0.9  # its last quarter's max |y| below this times the third's: coming to rest
-RETRACE_AFTER = 3  # points past a fold: if the last lies on the branch's path before the fold
-RETRACE_TOL = 0.01  # (closer than this, scaled units) the branch turned back on itself there
+RETRACE_AFTER = 0.1  # arclength past a fold (scaled): if the point there lies on the branch's
+RETRACE_TOL = 0.01  # path before the fold (closer than this, scaled units), the branch turned
+# back on itself; past a fold the other side is about the arclength travelled away
 STABILITY_TESTS = ("period_doubling", "torus", "branch_point")  # read off the multipliers:
 # sought only
 # between cycles whose monodromy is accurate (CyclePoint.resolved)
@@ -257,7 +258,7 @@ class Continuation:
         w = self._pack(first)
         path = [w]  # the points' scaled unknowns
         fold_at = specials_at = None  # how many points and specials the branch had when it
-        #                              last folded
+        since_fold = 0.0  #            last folded, and the arclength since
         tangent = first.tangent
         step = self.step
         message = "speed range left"
@@ -286,14 +287,15 @@ class Continuation:
                 continue
             found = self._specials_between(points[-1], point, w, tangent)
             specials += found
+            since_fold += float(np.linalg.norm(w_new - w))
             if any(f.kind == "fold" for f in found):
-                fold_at, specials_at = len(points), len(specials)
+                fold_at, specials_at, since_fold = len(points), len(specials), 0.0
             points.append(point)
             path.append(w_new)
             if self.progress:
                 self.progress(point.speed)
             w, tangent = w_new, new_tangent
-            if (fold_at is not None and len(points) - fold_at >= RETRACE_AFTER
+            if (fold_at is not None and since_fold >= RETRACE_AFTER
                     and _distance_to_path(w_new, path[:fold_at]) < RETRACE_TOL):
                 fold = next(f for f in reversed(specials) if f.kind == "fold")
                 points, specials = points[:fold_at], specials[:specials_at]
