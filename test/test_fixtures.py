@@ -8,7 +8,9 @@ The intended differences: a sweep point's ``frequency_hz`` is now read on the an
 continuation case's NEW_KEYS are new (issue 21) and checked apart; a
 map's resume key hashes the whole configuration, which gained the ``wheel_rail`` section
 (issue 20) and the node's Foxglove and executor settings (issue 22), so it is checked apart
-(old key = the key without them).
+(old key = the key without them). A continuation's cycles are more (issue 35: a step whose
+tangent turns by more than 30 degrees is halved), so its points are held to lie on the old
+branches and its special points and summary to be the old ones (POINTS_CHANGED).
 """
 
 import contextlib
@@ -150,6 +152,8 @@ def test_cli_writes_what_main_wrote(case, tmp_path):
     old_out = (want / "stdout.txt").read_text()
     if "--json" in CASES[case] and "FILE.json" not in CASES[case]:  # JSON on stdout
         assert _same(json.loads(stdout), json.loads(old_out)) == []
+    elif case == "continuation":  # the count of cycles changed on purpose (POINTS_CHANGED)
+        assert _points_count_out(stdout) == _points_count_out(old_out)
     else:
         assert stdout == old_out
     for name in ("out.json", "out.csv"):
@@ -160,11 +164,49 @@ def test_cli_writes_what_main_wrote(case, tmp_path):
             new_json = json.loads(new)
             if case == "continuation":
                 assert all(c[k] == v for c in new_json for k, v in NEW_KEYS.items())
-                skip = skip | set(NEW_KEYS)
+                skip = skip | set(NEW_KEYS) | {"points", "special_points",
+                                               "flange_onset_speed_mps"}
+                _on_the_old_branches(new_json, json.loads(old))
             assert _same(_without(new_json, skip), _without(json.loads(old), skip)) == []
+        elif case == "continuation":
+            continue  # one row per cycle: the cycles are compared in the JSON
         else:
             column = "frequency_hz" if skip else None
             assert _csv_same(_csv_without(new, column), _csv_without(old, column)) == []
+
+
+def _points_count_out(text: str) -> str:
+    """The continuation's table without its count of cycles ("points N")."""
+    import re
+
+    return re.sub(r"points \d+", "points N", text)
+
+
+def _on_the_old_branches(new: list, old: list) -> None:
+    """POINTS_CHANGED: a continuation's cycles lie on the fixture's branches (max |y| and
+    frequency within 3 % of the old cycles' interpolated linearly at the new speeds: the
+    old cycles are sparse where the branch bends at the flange onset, 1.6 % off there at
+    50.85 m/s), and the
+    special points and every summary value are the old ones (compared by the caller).
+    """
+    import numpy as np
+
+    for case_new, case_old in zip(new, old, strict=True):
+        onset_new, onset_old = (c["flange_onset_speed_mps"] for c in (case_new, case_old))
+        assert (onset_new is None) == (onset_old is None)
+        assert onset_new is None or abs(onset_new - onset_old) < 0.002  # LOCATE_TOL
+        for b_new, b_old in zip(case_new["branches"], case_old["branches"], strict=True):
+            specials = list(zip(b_new["special_points"], b_old["special_points"], strict=True))
+            assert all(a["kind"] == b["kind"] and abs(a["speed_mps"] - b["speed_mps"]) < 0.002
+                       for a, b in specials), specials
+            old_v = [p["speed_mps"] for p in b_old["points"]]
+            order = np.argsort(old_v)
+            for key in ("amplitude_y_m", "frequency_hz"):
+                old_k = np.array([p[key] for p in b_old["points"]])[order]
+                for p in b_new["points"]:
+                    if min(old_v) <= p["speed_mps"] <= max(old_v):
+                        ref = np.interp(p["speed_mps"], np.array(old_v)[order], old_k)
+                        assert abs(p[key] - ref) <= 0.03 * abs(ref) + 1e-9, (key, p, ref)
 
 
 def test_map_request_key_changed_by_the_new_sections_only(tmp_path):
