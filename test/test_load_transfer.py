@@ -76,3 +76,65 @@ def test_without_it_the_wheels_share_the_load():
     weight = axle_mass(config) * config.wheelset.g
     for base in (0, TRAILING):
         assert out[base + Out.Q_L] == out[base + Out.Q_R] == pytest.approx(0.5 * weight)
+
+
+def _turn(axis: int, angle: float) -> np.ndarray:
+    """The rotation by ``angle`` about the coordinate axis ``axis`` (0 x, 1 y, 2 z)."""
+    c, s = np.cos(angle), np.sin(angle)
+    i, j = [(1, 2), (2, 0), (0, 1)][axis]
+    out = np.eye(3)
+    out[i, i] = out[j, j] = c
+    out[i, j], out[j, i] = -s, s
+    return out
+
+
+def test_the_gyroscopic_roll_moment_is_the_spin_inertias():
+    """Independent reference for the I_y Omega psi_dot above, and against DYTSI's
+    (I_y - I_z) Omega psi_dot (MODEL.md 17.6): the Newton-Euler equation of a rigid body,
+    the moment about its centre tau = dH/dt with H = R I R^T omega in the track frame
+    (x forward, y left, z up), for an axisymmetric wheelset (I_x = I_z, the bogie's 678,
+    I_y its spin inertia 80 kg m^2: DYTSI's) turned by R = Rz(psi) Rx(phi) Ry(Omega t),
+    rolling forward at Omega = V / r0 (125 m/s), hunting in yaw and roll at 5 Hz by
+    1e-4 rad. The moment's component on the yawed wheelset's roll axis Rz(psi) x is
+    I_x phi_dd - I_y Omega psi_dot to second order in the angles (4e-8 of the gyroscopic
+    term here); DYTSI's term is off by I_z Omega psi_dot, 8.5 times the moment itself
+    and of the other sign. The yaw component is I_z psi_dd + I_y Omega phi_dot (the yaw
+    equation's gyroscopic term, MODEL.md 3).
+    """
+    config = from_flat({"model": "bogie", "contact": "scc", "speed": 125.0})
+    i_x = i_z = config.bogie.bogie_wheelset_yaw_inertia
+    i_y = config.bogie.bogie_wheelset_spin_inertia
+    assert (i_x, i_y) == (678.0, 80.0)  # DYTSI's CooperriderOrthogonalModel.cpp
+    omega = config.operating.speed / config.wheelset.r0
+    w, amp = 2 * np.pi * 5.0, 1e-4
+    inertia = np.diag([i_x, i_y, i_z])
+
+    def angles(t):  # psi, phi, theta and their rates and accelerations
+        return ((amp * np.sin(w * t), amp * w * np.cos(w * t), -amp * w * w * np.sin(w * t)),
+                (amp * np.sin(w * t + 0.7), amp * w * np.cos(w * t + 0.7),
+                 -amp * w * w * np.sin(w * t + 0.7)),
+                (omega * t, omega, 0.0))
+
+    def momentum(t):
+        (psi, dpsi, _), (phi, dphi, _), (theta, dtheta, _) = angles(t)
+        yawed, rolled = _turn(2, psi), _turn(2, psi) @ _turn(0, phi)
+        turn = rolled @ _turn(1, theta)
+        rate = dpsi * np.array([0.0, 0.0, 1.0]) + dphi * yawed[:, 0] + dtheta * rolled[:, 1]
+        return turn @ inertia @ turn.T @ rate
+
+    h = 1e-5
+    roll_err, dytsi_err, yaw_err, gyro = [], [], [], []
+    for t in np.linspace(0.0, 0.2, 41):
+        moment = (momentum(t + h) - momentum(t - h)) / (2 * h)
+        (psi, dpsi, ddpsi), (_, dphi, ddphi), _ = angles(t)
+        roll_axis = _turn(2, psi)[:, 0]
+        roll = moment @ roll_axis
+        gyro.append(abs(i_y * omega * dpsi))
+        roll_err.append(abs(roll - (i_x * ddphi - i_y * omega * dpsi)))
+        dytsi_err.append(abs(roll - (i_x * ddphi - (i_y - i_z) * omega * dpsi)))
+        yaw_err.append(abs(moment[2] - (i_z * ddpsi + i_y * omega * dphi)))
+    scale = max(gyro)  # 59 N m
+    assert max(roll_err) < 1e-6 * scale  # seen 4e-8
+    assert max(yaw_err) < 1e-6 * scale
+    # DYTSI's roll moment is off by I_z Omega psi_dot, I_z / I_y = 8.5 times the moment
+    assert np.allclose(dytsi_err, np.array(gyro) * i_z / i_y, rtol=1e-6, atol=1e-6 * scale)
