@@ -724,3 +724,77 @@ def test_a_real_multiplier_through_one_is_a_branch_point_only_where_the_branch_g
     # a branch standing still in V (the cone's linear creep: every multiplier at 1)
     assert cont._specials_between(cycle(0.999, 1e-4), cycle(1.001, 1e-4), np.zeros(4),
                                   np.zeros(4)) == []
+
+
+class MirrorPair(Rossler):
+    """A circular cycle x = cos t, v = -sin t (x' = v, v' = -x + (1 - x^2 - v^2) v) with a
+    transverse coordinate w' = c w - w^3 (c in the role of the speed), all three odd under
+    the mirror R = -I: the symmetric cycle (w = 0) has Phi(T/2) = R u; its half-period
+    map's w-multiplier is -exp(c pi), through -1 at c = 0, where the asymmetric pair
+    w = +-sqrt(c) (one mirror image of the other) is born: a symmetry-breaking pitchfork,
+    exactly at c = 0. Phase condition v = 0 at x's maximum.
+    """
+
+    n, y, vy, yaw = 3, 0, 1, 2
+    scales = np.ones(3)
+    mirror = -np.ones(3)
+    dt = 0.02
+
+    def steps(self, s, c, h, count):
+        def f(x, v, w):
+            return v, -x + (1.0 - x * x - v * v) * v, c * w - w ** 3
+        x, v, w = s
+        for _ in range(count):
+            k1 = f(x, v, w)
+            k2 = f(*(a + 0.5 * h * b for a, b in zip((x, v, w), k1)))
+            k3 = f(*(a + 0.5 * h * b for a, b in zip((x, v, w), k2)))
+            k4 = f(*(a + h * b for a, b in zip((x, v, w), k3)))
+            x, v, w = (a + h / 6 * (b + 2 * p + 2 * q + e) for a, b, p, q, e in
+                       zip((x, v, w), k1, k2, k3, k4))
+        return np.array([x, v, w])
+
+
+def test_a_symmetry_breaking_pitchfork_is_told_from_a_fold_and_a_branch_point():
+    """MirrorPair (pitchfork at c = 0): the symmetric cycle followed from c = -0.3 is
+    symmetric (asymmetry below 1e-9), its half-period map's w-multiplier -exp(c pi); its
+    branch point is located at c = 0 within 0.002 and reported as a pitchfork. The
+    asymmetric cycle at c = 0.3 (w = sqrt(0.3)) is asymmetric (Phi(T/2) - R u of size
+    2 w); followed down in c it folds at c = 0 and runs onto its mirror images
+    (w < 0): the branch stops there, the fold reported as the pitchfork, no cycle with
+    w < 0 kept. Without the mirror (a flow that cannot tell) the same point is a fold
+    and a branch point, as before.
+    """
+    flow = MirrorPair()
+    cont = Continuation(None, -0.3, 0.3, flow=flow, step=0.05, step_max=0.1)
+    first = cont.start_from(np.array([1.0, 0.0, 0.0]), 2 * math.pi, -0.3)
+    assert first is not None and first.stable
+    w = cont._pack(first)
+    assert cont.asymmetry(w) < 1e-9
+    g = cont.half_period_multipliers(w)
+    assert np.min(np.abs(g - 1.0)) < 1e-5  # the trivial one
+    assert np.min(np.abs(g + math.exp(-0.3 * math.pi))) < 1e-4
+    symmetric = cont.follow(first, "symmetric")
+    (fork,) = [s for s in symmetric.specials if s.kind in ("pitchfork", "branch_point")]
+    assert fork.kind == "pitchfork" and abs(fork.speed) < 0.002, fork
+
+    start = cont.start_from(np.array([1.0, 0.0, math.sqrt(0.3)]), 2 * math.pi, 0.3)
+    assert start is not None and start.stable
+    assert abs(start.state[2] - math.sqrt(0.3)) < 1e-4
+    assert cont.asymmetry(cont._pack(start)) == pytest.approx(
+        2 * math.sqrt(0.3) / math.sqrt(1.0 + 0.3), rel=1e-3)
+    down = cont.follow(replace(start, tangent=-start.tangent), "asymmetric, down")
+    kinds = [s.kind for s in down.specials]
+    assert kinds == ["pitchfork"], (kinds, down.message)
+    assert abs(down.specials[0].speed) < 0.002
+    assert "mirror images" in down.message
+    assert all(p.state[2] > -1e-3 for p in down.points)
+    assert min(p.speed for p in down.points) < 0.01
+
+    class Unmirrored(MirrorPair):
+        mirror = None
+
+    plain = Continuation(None, -0.3, 0.3, flow=Unmirrored(), step=0.05, step_max=0.1)
+    first = plain.start_from(np.array([1.0, 0.0, 0.0]), 2 * math.pi, -0.3)
+    kinds = [s.kind for s in plain.follow(first, "symmetric").specials]
+    assert kinds == ["branch_point"]
+    assert plain.asymmetry(plain._pack(first)) is None

@@ -17,9 +17,16 @@ trivial one and is reported apart). Special points are found by sign changes bet
 points and located by a secant on the arclength to 0.002 m/s: folds (dV/ds = 0), period
 doubling (a real multiplier through -1; the period-2 branch is then started along its
 eigenvector and continued itself), torus bifurcations (a complex pair through |mu| = 1),
-branch points (a real multiplier through +1 where the branch does not fold: on a
-symmetric vehicle, the symmetric cycle losing its symmetry; the asymmetric branch is not
-followed), and the flange onset (max |y| = delta). The flange force is piecewise linear: where an
+branch points (a real multiplier through +1 where the branch does not fold), and the
+flange onset (max |y| = delta). Where the flow commutes with the lateral mirror R
+(``Flow.mirror``: every vehicle on straight track), a cycle is symmetric when
+Phi(u, T/2) = R u; its monodromy is then G^2 with G = R DPhi(T/2), and a branch point
+whose critical multiplier of G is -1 is a symmetry-breaking **pitchfork**: the symmetric
+cycle sheds a pair of asymmetric ones, mirror images of each other. Followed from the
+asymmetric side, that pair is one curve folding in V at the pitchfork; where a branch
+past a fold runs onto the mirror images of its own cycles, the fold is reported as the
+pitchfork and the mirrored cycles are dropped (the asymmetric branch is not started from
+the symmetric one). The flange force is piecewise linear: where an
 orbit touches the flange the difference quotients straddle the kink, which costs the
 corrector iterations (quadratic convergence becomes linear-ish) but not the accuracy of
 the converged orbit, whose residual is at the integration tolerance (docs/ANALYSIS.md).
@@ -66,6 +73,9 @@ RUN_DECAYING = 0.9  # its last quarter's max |y| below this times the third's: c
 RETRACE_AFTER = 0.1  # arclength past a fold (scaled): if the point there lies on the branch's
 RETRACE_TOL = 0.01  # path before the fold (closer than this, scaled units), the branch turned
 # back on itself; past a fold the other side is about the arclength travelled away
+SYMMETRIC_TOL = 1e-4  # a cycle is symmetric when |Phi(u, T/2) - R u| is below this times |u|
+# (scaled; the car's symmetric cycles 1e-7 to 5e-6, its asymmetric ones 0.16 and more)
+MIRROR_SAMPLES = 400  # the mirror image's section found on an orbit of this many samples
 STABILITY_TESTS = ("period_doubling", "torus", "branch_point")  # read off the multipliers:
 # sought only
 # between cycles whose monodromy is accurate (CyclePoint.resolved)
@@ -303,6 +313,18 @@ class Continuation:
                            "m/s (a multiplier at +1 there; the other branch through it not "
                            "resolved by the shooting): the retraced cycles dropped")
                 break
+            if fold_at is not None and since_fold >= RETRACE_AFTER:
+                image = self.mirror_image(w_new)
+                if image is not None and _distance_to_path(image, path[:fold_at]) < RETRACE_TOL:
+                    k = max(i for i, f in enumerate(specials[:specials_at]) if f.kind == "fold")
+                    pitchfork = replace(specials[k], kind="pitchfork")
+                    points = points[:fold_at]
+                    specials = [*specials[:k], pitchfork, *specials[k + 1:specials_at]]
+                    message = (f"ran onto the mirror images of its own cycles past "
+                               f"{pitchfork.speed:.3f} m/s: a symmetry-breaking pitchfork, "
+                               "where this branch's asymmetric cycles and their mirror "
+                               "images meet a symmetric cycle (the mirrored cycles dropped)")
+                    break
             step = min(self.step_max, step * (1.5 if iterations <= 3 else 0.7))
             if not self.speed_min <= point.speed <= self.speed_max:
                 break
@@ -319,6 +341,68 @@ class Continuation:
 
     def _pack(self, point: CyclePoint) -> np.ndarray:
         return np.concatenate([point.state, [point.period, point.speed]]) / self.scale
+
+    # ----- the lateral mirror -----
+    def asymmetry(self, w: np.ndarray) -> float | None:
+        """|Phi(u, T/2) - R u| / |u| in scaled units over the mirror's odd coordinates
+        (0 on a symmetric cycle); None where the flow has no mirror (``Flow.mirror``).
+        """
+        sign = getattr(self.flow, "mirror", None)
+        if sign is None:
+            return None
+        u, period, speed = self._unpack(w)
+        s = self.scale[:self.n]
+        half = self.flow(u, 0.5 * period, speed)
+        odd = sign < 0.0
+        size = float(np.linalg.norm((u / s)[odd]))
+        return float(np.linalg.norm(((half - sign * u) / s)[odd])) / max(size, 1e-300)
+
+    def mirror_image(self, w: np.ndarray) -> np.ndarray | None:
+        """The scaled unknowns of the mirror image R Phi(., t) of the cycle at ``w``, at its
+        own section (y at its maximum: the branch's phase), or None where the flow has no
+        mirror or the cycle is symmetric (its image is itself, half a period on).
+        """
+        sign = getattr(self.flow, "mirror", None)
+        if sign is None or self.asymmetry(w) < SYMMETRIC_TOL:
+            return None
+        u, period, speed = self._unpack(w)
+        orbit = self.flow.orbit(sign * u, period, speed, samples=MIRROR_SAMPLES)
+        vy = orbit[:, self.flow.vy]
+        cross = np.nonzero((vy[:-1] > 0.0) & (vy[1:] <= 0.0))[0]
+        if not cross.size:
+            return None
+        k = int(cross[0])
+        dt = period / MIRROR_SAMPLES * vy[k] / (vy[k] - vy[k + 1])  # to y_dot = 0
+        image = self.flow(orbit[k], dt, speed) if dt > 0.0 else orbit[k]
+        return np.concatenate([image, [period, speed]]) / self.scale
+
+    def half_period_multipliers(self, w: np.ndarray) -> np.ndarray:
+        """Eigenvalues of G = R DPhi(u, T/2) of the symmetric cycle at ``w`` (forward
+        differences as :meth:`jacobian`): G^2 is its monodromy; the trivial one is +1.
+        """
+        sign = self.flow.mirror
+        u, period, speed = self._unpack(w)
+        s = self.scale[:self.n]
+        base = self.flow(u, 0.5 * period, speed)
+        g = np.empty((self.n, self.n))
+        for j in range(self.n):
+            du = u.copy()
+            du[j] += FD_STEP * s[j]
+            g[:, j] = sign * (self.flow(du, 0.5 * period, speed) - base) / s / FD_STEP
+        return np.linalg.eigvals(g)
+
+    def _branch_kind(self, point: CyclePoint) -> str:
+        """"pitchfork" for a branch point on a symmetric cycle whose critical multiplier of
+        the half-period map is -1 (the symmetry breaks), else "branch_point".
+        """
+        w = self._pack(point)
+        asym = self.asymmetry(w)
+        if asym is None or asym >= SYMMETRIC_TOL:
+            return "branch_point"
+        values = self.half_period_multipliers(w)
+        values = np.delete(values, int(np.argmin(np.abs(values - 1.0))))  # the trivial one
+        minus, plus = np.min(np.abs(values + 1.0)), np.min(np.abs(values - 1.0))
+        return "pitchfork" if minus < plus else "branch_point"
 
     # ----- special points -----
     def _tests(self, point: CyclePoint) -> dict[str, float]:
@@ -381,6 +465,8 @@ class Continuation:
             if abs(self._unpack(w_a + hi * tangent)[2] - self._unpack(w_a + lo * tangent)[2]) \
                     < LOCATE_TOL:
                 break
+        if kind == "branch_point":
+            kind = self._branch_kind(best)
         return SpecialPoint(kind, best.speed, best.period, best.amplitude_y, beside_stable)
 
     def period_two_start(self, near: CyclePoint) -> CyclePoint | None:
@@ -580,6 +666,7 @@ def summarise(branches: Sequence[Branch]) -> dict:
         "period_doubling_speeds": speeds("period_doubling"),
         "torus_speeds": speeds("torus"),
         "branch_point_speeds": speeds("branch_point"),
+        "pitchfork_speeds": speeds("pitchfork"),
         "unresolved_points": len(unresolved),
         "unresolved_speeds": ((round(min(unresolved), 4), round(max(unresolved), 4))
                               if unresolved else ()),

@@ -153,6 +153,7 @@ def poincare_figure(result: LyapunovExponent, run, skip: int, delta: float,
 _SPECIAL_MARKERS = {"hopf": ("o", "Hopf"), "fold": ("s", "fold"),
                     "period_doubling": ("D", "period doubling"), "torus": ("^", "torus"),
                     "branch_point": ("P", "branch point"),
+                    "pitchfork": ("X", "pitchfork (symmetry breaking)"),
                     "flange_onset": ("v", "flange onset")}
 
 

@@ -304,7 +304,8 @@ class CyclePoint(Record):
 class SpecialPoint(Record):
     """A bifurcation (or the flange onset) located on a branch."""
 
-    kind: str = key("kind")  # hopf, fold, period_doubling, torus, branch_point, flange_onset
+    kind: str = key("kind")  # hopf, fold, period_doubling, torus, branch_point, pitchfork,
+    #                          flange_onset (analysis/continuation.py)
     speed: float = key("speed_mps", digits=4)  # [m/s]
     period: float = key("period_s")  # [s]
     amplitude_y: float = key("amplitude_y_m")  # [m]
@@ -350,6 +351,9 @@ class ContinuationCase(Record):
     # a real multiplier through +1 where the branch does not fold (written only when found)
     branch_point_speeds: tuple[float, ...] = key(
         "branch_point_speeds_mps", default=(), present=lambda r: bool(r.branch_point_speeds))
+    # branch points where a symmetric cycle loses its symmetry (written only when found)
+    pitchfork_speeds: tuple[float, ...] = key(
+        "pitchfork_speeds_mps", default=(), present=lambda r: bool(r.pitchfork_speeds))
     # cycles whose stability the monodromy cannot tell (CyclePoint.resolved): how many, and
     # the range of their speeds (empty: none)
     unresolved_points: int = key("unresolved_points", default=0)

@@ -78,7 +78,8 @@ class Flow:
     with these): ``n``, ``scales`` (n), ``period_scale``, ``speed_scale``, the indices
     ``y`` (amplitude measure), ``yaw`` and ``vy`` (phase condition u[vy] = 0), ``delta``
     (flange clearance, inf for none), ``max_amplitude``, ``__call__``, ``orbit``,
-    ``equilibrium`` and ``hopf_mode``; optionally ``wheelset_ys`` (every wheelset's y) and,
+    ``equilibrium`` and ``hopf_mode``; optionally ``mirror`` (the lateral mirror's signs,
+    or None), ``wheelset_ys`` (every wheelset's y) and,
     for branches from runs, ``config``.
 
     :param config: the wheelset, with its creep law (its track is ignored: the perfect
@@ -108,6 +109,33 @@ class Flow:
                                  if name == "y" or (name[0] == "y" and name[1:].isdigit()))
         self.scales = np.array([scale_of(name) for name in self.labels])
         self.kernel = kernel_for(config)
+
+    @property
+    def mirror(self) -> np.ndarray | None:
+        """The lateral mirror (y -> -y) on the reduced state: -1 on every lateral, yaw and
+        roll coordinate and rate, +1 on the longitudinal ones and the spin rate (3dof's
+        x, vx, vspin); None where this flow does not commute with it (its right-hand side
+        at a test state against the mirror image's, and its equilibrium: an asymmetric
+        table, say). A cycle is symmetric when Phi(u, T/2) = R u (analysis/continuation).
+        """
+        if not hasattr(self, "_mirror"):
+            sign = np.array([1.0 if name.startswith(("x", "vx", "vspin")) else -1.0
+                             for name in self.labels])
+            rng = np.random.default_rng(7)
+            u = self.equilibrium(30.0) + self.scales * rng.uniform(-1.0, 1.0, self.n)
+            self.p[P.SPEED] = 30.0
+            f_u, f_m = (self._rates(v) for v in (u, sign * u))
+            odd = sign < 0.0
+            symmetric = (np.allclose(f_m, sign * f_u, rtol=1e-9,
+                                     atol=1e-9 * float(np.abs(f_u).max()))
+                         and np.allclose(self.equilibrium(30.0)[odd], 0.0, atol=1e-12))
+            self._mirror = sign if symmetric else None
+        return self._mirror
+
+    def _rates(self, u: np.ndarray) -> np.ndarray:
+        s, ds = self._full(u), np.zeros(self.kernel.n_state)
+        self.kernel.deriv(s, self.p, ds, np.zeros(self.kernel.n_out))
+        return ds[self._index]
 
     def at_rest(self, state: np.ndarray, parts: tuple[str, ...]) -> np.ndarray:
         """A copy of the car's full ``state`` with its ``parts`` (of "leading", "trailing",
