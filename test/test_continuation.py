@@ -12,7 +12,12 @@ import pytest
 from scipy.integrate import solve_ivp
 
 from hunting_ros import cli
-from hunting_ros.analysis.continuation import Continuation, continue_case, summarise
+from hunting_ros.analysis.continuation import (
+    Continuation,
+    asymmetric_branches,
+    continue_case,
+    summarise,
+)
 from hunting_ros.cli import common
 from hunting_ros.model import load_config, simulate
 from hunting_ros.model.solve.linear import hopf_speed
@@ -776,6 +781,16 @@ def test_a_symmetry_breaking_pitchfork_is_told_from_a_fold_and_a_branch_point():
     symmetric = cont.follow(first, "symmetric")
     (fork,) = [s for s in symmetric.specials if s.kind in ("pitchfork", "branch_point")]
     assert fork.kind == "pitchfork" and abs(fork.speed) < 0.002, fork
+    # the asymmetric branch started there: w = sqrt(c), stable, to the range's end
+    ends = []
+    same, born = asymmetric_branches(cont, symmetric, done=ends.append)
+    assert same == symmetric and born.label == "asymmetric from 0.00 m/s"
+    assert len(ends) == 1 and ends[0] == [symmetric, born]
+    assert born.points[0].speed < 0.01 and born.points[-1].speed > 0.3
+    for p in born.points:
+        assert abs(abs(p.state[2]) - math.sqrt(max(p.speed, 0.0))) < 1e-3, p.speed
+        assert p.stable or p.speed < 0.01
+    assert not [s for s in born.specials if s.kind != "flange_onset"]
 
     start = cont.start_from(np.array([1.0, 0.0, math.sqrt(0.3)]), 2 * math.pi, 0.3)
     assert start is not None and start.stable
@@ -798,3 +813,41 @@ def test_a_symmetry_breaking_pitchfork_is_told_from_a_fold_and_a_branch_point():
     kinds = [s.kind for s in plain.follow(first, "symmetric").specials]
     assert kinds == ["branch_point"]
     assert plain.asymmetry(plain._pack(first)) is None
+
+
+def test_cli_a_stopped_run_keeps_the_branches_it_finished(tmp_path, monkeypatch, capsys):
+    """--json FILE, run serially: as each branch ends the cases so far go to FILE's
+    .partial sibling (a whole JSON of ContinuationCase objects, written by replace); a run
+    stopped in its second branch (here a KeyboardInterrupt from the follower, as Ctrl-C
+    would) leaves the first one there, points and summary, and no FILE; a run that ends
+    writes FILE and removes the .partial file.
+    """
+    from hunting_ros.analysis import continuation
+    from hunting_ros.analysis.results import ContinuationCase
+
+    argv = ["continuation", "--model", "2dof", "--contact", "scc", "--axle-loads", "0",
+            "--speed-max", "52", "--from-run", "50", "--no-progress", "--json",
+            str(tmp_path / "c.json")]
+    follow = continuation.Continuation.follow
+    calls = []
+
+    def stopping(self, first, label, *args, **kwargs):
+        calls.append(label)
+        if len(calls) == 2:
+            raise KeyboardInterrupt
+        return follow(self, first, label, *args, **kwargs)
+    monkeypatch.setattr(continuation.Continuation, "follow", stopping)
+    with pytest.raises(KeyboardInterrupt):
+        cli.main(argv)
+    assert not (tmp_path / "c.json").exists()
+    (case,) = [ContinuationCase.from_json(d)
+               for d in json.loads((tmp_path / "c.partial.json").read_text())]
+    (branch,) = case.branches
+    assert branch.label == "period 1" and len(branch.points) > 10
+    assert case.hopf_type == "supercritical" and case.flange_onset_speed is not None
+    monkeypatch.setattr(continuation.Continuation, "follow", follow)
+    assert cli.main(argv) == 0
+    assert not (tmp_path / "c.partial.json").exists()
+    (case,) = json.loads((tmp_path / "c.json").read_text())
+    assert [b["label"] for b in case["branches"]] == [
+        "period 1", "run at 50 m/s, down", "run at 50 m/s, up"]

@@ -25,8 +25,9 @@ whose critical multiplier of G is -1 is a symmetry-breaking **pitchfork**: the s
 cycle sheds a pair of asymmetric ones, mirror images of each other. Followed from the
 asymmetric side, that pair is one curve folding in V at the pitchfork; where a branch
 past a fold runs onto the mirror images of its own cycles, the fold is reported as the
-pitchfork and the mirrored cycles are dropped (the asymmetric branch is not started from
-the symmetric one). The flange force is piecewise linear: where an
+pitchfork and the mirrored cycles are dropped. From a pitchfork found on a symmetric
+cycle the asymmetric branch is started along the critical eigenvector and followed
+(``asymmetric``). The flange force is piecewise linear: where an
 orbit touches the flange the difference quotients straddle the kink, which costs the
 corrector iterations (quadratic convergence becomes linear-ish) but not the accuracy of
 the converged orbit, whose residual is at the integration tolerance (docs/ANALYSIS.md).
@@ -75,6 +76,8 @@ RETRACE_TOL = 0.01  # path before the fold (closer than this, scaled units), the
 # back on itself; past a fold the other side is about the arclength travelled away
 SYMMETRIC_TOL = 1e-4  # a cycle is symmetric when |Phi(u, T/2) - R u| is below this times |u|
 # (scaled; the car's symmetric cycles 1e-7 to 5e-6, its asymmetric ones 0.16 and more)
+ASYMMETRIC_OFFSET = 0.02  # an asymmetric branch starts this far (of the cycle's size) off the
+# symmetric cycle at the pitchfork, along the critical eigenvector (DYTSI's car: 0.01 m/s)
 MIRROR_SAMPLES = 400  # the mirror image's section found on an orbit of this many samples
 STABILITY_TESTS = ("period_doubling", "torus", "branch_point")  # read off the multipliers:
 # sought only
@@ -215,8 +218,9 @@ class Continuation:
         return self.start_from(start, period, speed)
 
     def start_from_run(self, speed: float, top: float | None = None, hunting: str = "all",
-                       settle: float = RUN_SETTLE) -> tuple[CyclePoint | None, str]:
-        """The cycle a run settles on at ``speed``, or None and why not (of a ``Flow`` of a
+                       settle: float = RUN_SETTLE) -> tuple[CyclePoint | None, str, bool]:
+        """The cycle a run settles on at ``speed``, or None, why not and whether the run
+        came to rest (a result, not a failure) (of a ``Flow`` of a
         config: its perfect track and own creep law): from y = RUN_Y0 ``settle`` seconds
         at ``top`` (default ``speed``), down at RUN_DECELERATION to ``speed`` (the
         one-run method's way onto the large cycle), then ``settle`` seconds there; a car
@@ -240,7 +244,7 @@ class Continuation:
                                               "leading", "body"))
         run = trace(self.flow.config.replace(speed=speed), settle, RUN_SAMPLE, state=state)
         if not (start.success and run.success):
-            return None, f"the run from {RUN_Y0 * 1e3:g} mm at {top:g} m/s failed"
+            return None, f"the run from {RUN_Y0 * 1e3:g} mm at {top:g} m/s failed", False
         half, last = len(run.y) // 2, 3 * len(run.y) // 4
         before, after = (float(np.abs(run.y[half:last]).max()),
                          float(np.abs(run.y[last:]).max()))
@@ -248,12 +252,12 @@ class Continuation:
         if not frequency or after < RUN_DECAYING * before:
             return None, (f"no cycle: the run at {speed:g} m/s came to rest (max|y| "
                           f"{1e3 * before:.3g} then {1e3 * after:.3g} mm over the last "
-                          f"quarters of {settle:g} s)")
+                          f"quarters of {settle:g} s)"), True
         point = self.cycle_near(self.flow.reduce(run.state), 1.0 / frequency, speed)
         if point is None:
             return None, (f"the cycle of the run at {speed:g} m/s ({frequency:.3f} Hz) did "
-                          "not converge")
-        return point, ""
+                          "not converge"), False
+        return point, "", False
 
     # ----- following -----
     def follow(self, first: CyclePoint, label: str, multiple: int = 1,
@@ -380,6 +384,9 @@ class Continuation:
         """Eigenvalues of G = R DPhi(u, T/2) of the symmetric cycle at ``w`` (forward
         differences as :meth:`jacobian`): G^2 is its monodromy; the trivial one is +1.
         """
+        return np.linalg.eigvals(self._half_period_map(w))
+
+    def _half_period_map(self, w: np.ndarray) -> np.ndarray:
         sign = self.flow.mirror
         u, period, speed = self._unpack(w)
         s = self.scale[:self.n]
@@ -389,7 +396,33 @@ class Continuation:
             du = u.copy()
             du[j] += FD_STEP * s[j]
             g[:, j] = sign * (self.flow(du, 0.5 * period, speed) - base) / s / FD_STEP
-        return np.linalg.eigvals(g)
+        return g
+
+    def asymmetric_start(self, near: CyclePoint) -> CyclePoint | None:
+        """The first cycle of the asymmetric branch born at a pitchfork: the symmetric
+        cycle ``near`` it displaced along the eigenvector of G's eigenvalue nearest -1 by
+        ASYMMETRIC_OFFSET of its size (scaled), solved with that displacement held and the
+        speed free; its tangent away from the symmetric cycle. None if nothing converged
+        or what did is symmetric (the corrector fell back onto the symmetric cycle).
+        """
+        w = self._pack(near)
+        values, vectors = np.linalg.eig(self._half_period_map(w))
+        k = int(np.argmin(np.abs(values + 1.0)))
+        direction = np.real(vectors[:, k])
+        direction /= np.linalg.norm(direction)
+        offset = ASYMMETRIC_OFFSET * float(np.linalg.norm(w[:self.n]))
+        row = np.zeros(self.n + 2)
+        row[:self.n] = direction
+        start = w.copy()
+        start[:self.n] += offset * direction
+        target = float(row @ w) + offset
+        solved = self._correct(start, lambda v: (float(row @ v) - target, row))
+        if solved is None:
+            return None
+        w2, jac, _ = solved
+        if self.asymmetry(w2) < SYMMETRIC_TOL:
+            return None
+        return self._point(w2, jac, self._tangent(jac, row))
 
     def _branch_kind(self, point: CyclePoint) -> str:
         """"pitchfork" for a branch point on a symmetric cycle whose critical multiplier of
@@ -513,7 +546,8 @@ def continue_case(config: Config, speed_min: float, speed_max: float,
                   progress: Callable[[float], None] | None = None,
                   found: HopfSearch | None = None, from_runs: Sequence = (),
                   travelled: Callable[[float], None] | None = None,
-                  hopf_branch: bool = True) -> list[Branch]:
+                  hopf_branch: bool = True, asymmetric: bool = True,
+                  done: Callable[[list[Branch]], None] | None = None) -> list[Branch]:
     """The hunting branch from the Hopf point (and period-2 branches born on it), then the
     branches through the cycles runs settle on at the speeds ``from_runs`` (each a speed,
     or (speed, "leading" | "trailing"): a car with one bogie hunting; :func:`from_run`).
@@ -525,7 +559,17 @@ def continue_case(config: Config, speed_min: float, speed_max: float,
         branches from runs, which go down and up
     :param hopf_branch: False: the branches from runs only (the Hopf point's speed is still
         found and reported; its branch is a first branch with no points that says so)
+    :param asymmetric: follow the asymmetric branch from each pitchfork found on a
+        symmetric cycle (:func:`asymmetric_branches`)
+    :param done: called with the branches followed so far as each one ends (a caller's
+        partial result: a stopped run keeps them)
     """
+    finished: list[Branch] = []
+
+    def partial(group: list[Branch]) -> None:  # the branches of the group under way
+        if done:
+            done(finished + group)
+
     found = found or hopf_speed(config, own_law=True)  # the followed model's own Hopf point
     if found.speed is None:  # a result (no hunting in the scan), not a failure
         main = [Branch("period 1", 1, True, f"no Hopf point: {found.message}", (), ())]
@@ -538,10 +582,13 @@ def continue_case(config: Config, speed_min: float, speed_max: float,
                        f"above the speed range's end ({speed_max:g} m/s)", (), ())]
     else:
         main = _from_hopf(config, found.speed, speed_min, speed_max, period_two, step_max,
-                          progress)
-    return main + [b for speed, hunting in map(run_start, from_runs)
-                   for b in from_run(config, speed, speed_min, speed_max, step_max,
-                                     travelled, hunting)]
+                          progress, asymmetric, partial)
+    finished += main
+    partial([])
+    for speed, hunting in map(run_start, from_runs):
+        finished += from_run(config, speed, speed_min, speed_max, step_max, travelled,
+                             hunting, asymmetric, partial)
+    return finished
 
 
 def run_start(start: float | tuple[float, str]) -> tuple[float, str]:
@@ -552,13 +599,17 @@ def run_start(start: float | tuple[float, str]) -> tuple[float, str]:
 
 def from_run(config: Config, speed: float, speed_min: float, speed_max: float,
              step_max: float = 0.5, travelled: Callable[[float], None] | None = None,
-             hunting: str = "all") -> list[Branch]:
+             hunting: str = "all", asymmetric: bool = True,
+             done: Callable[[list[Branch]], None] | None = None) -> list[Branch]:
     """The branch through the cycle a run settles on at ``speed`` (from the large
     disturbance at ``speed_max``, brought down; ``hunting``: which bogies of a car hunt,
     :meth:`Continuation.start_from_run`), followed down in speed and up (two branches:
     "run at V m/s, down" and "..., up", "run at V m/s, leading bogie hunting, down" ...;
-    one branch with no points and the reason if no cycle was found there).
+    one branch with no points and the reason if no cycle was found there), and the
+    asymmetric branches from their pitchforks (``asymmetric``); ``done`` is called with
+    the branches so far as each one ends.
     """
+    done = done or (lambda branches: None)
     label = f"run at {speed:g} m/s" + ("" if hunting == "all" else f", {hunting} bogie "
                                          "hunting")
     if not speed_min <= speed <= speed_max:
@@ -571,20 +622,33 @@ def from_run(config: Config, speed: float, speed_min: float, speed_max: float,
             travelled(abs(v - last[0]))
         last[0] = v
     cont = Continuation(config, speed_min, speed_max, step_max=step_max, progress=moved)
-    first, why = cont.start_from_run(speed, speed_max, hunting)
+    first, why, at_rest = cont.start_from_run(speed, speed_max, hunting)
     if first is None:  # at rest: a result (no cycle to follow); else a failure
-        return [Branch(label, 1, "came to rest" in why, why, (), ())]
-    down = cont.follow(replace(first, tangent=-first.tangent), f"{label}, down",
-                       floor=START_AMPLITUDE)
-    last[0] = speed
-    up = cont.follow(first, f"{label}, up", floor=START_AMPLITUDE)
-    return [down, up]
+        return [Branch(label, 1, at_rest, why, (), ())]
+    out: list[Branch] = []
+    for sign, way in ((-1.0, "down"), (1.0, "up")):
+        last[0] = speed
+        branch = cont.follow(replace(first, tangent=sign * first.tangent), f"{label}, {way}",
+                             floor=START_AMPLITUDE)
+        out.append(branch)
+        done(out)
+        if asymmetric:
+            out.pop()
+            for born in asymmetric_branches(cont, branch, START_AMPLITUDE,
+                                            lambda b, now=list(out): done(now + b)):
+                out.append(born)
+    return out
 
 
 def _from_hopf(config: Config, hopf_speed_: float, speed_min: float, speed_max: float,
                period_two: bool, step_max: float,
-               progress: Callable[[float], None] | None) -> list[Branch]:
-    """The branch from the Hopf point at ``hopf_speed_`` and the period-2 branches on it."""
+               progress: Callable[[float], None] | None, asymmetric: bool = True,
+               done: Callable[[list[Branch]], None] | None = None) -> list[Branch]:
+    """The branch from the Hopf point at ``hopf_speed_``, the period-2 branches and (with
+    ``asymmetric``) the asymmetric ones born on it; ``done`` called with the branches so
+    far as each ends.
+    """
+    done = done or (lambda branches: None)
     # the branch is followed from the Hopf point even if it lies below the range
     cont = Continuation(config, min(speed_min, hopf_speed_ - 1.0), speed_max,
                         step_max=step_max, progress=progress)
@@ -595,7 +659,8 @@ def _from_hopf(config: Config, hopf_speed_: float, speed_min: float, speed_max: 
     first, hopf = started
     main = cont.follow(first, "period 1")
     main = replace(main, specials=(hopf, *main.specials))
-    branches = []
+    done([main])
+    branches: list[Branch] = []
     if period_two:
         for special in [s for s in main.specials if s.kind == "period_doubling"]:
             near = min(main.points, key=lambda p: abs(p.speed - special.speed))
@@ -605,7 +670,39 @@ def _from_hopf(config: Config, hopf_speed_: float, speed_min: float, speed_max: 
                                f"{special.speed:.2f} m/s")
                 continue
             branches.append(cont.follow(start, f"period 2 from {special.speed:.2f} m/s", 2))
+            done([main, *branches])
+    if asymmetric:
+        main, *born = asymmetric_branches(cont, main, 0.0,
+                                          lambda b: done([*b[:1], *branches, *b[1:]]))
+        branches += born
     return [main, *branches]
+
+
+def asymmetric_branches(cont: Continuation, branch: Branch, floor: float = 0.0,
+                        done: Callable[[list[Branch]], None] | None = None) -> list[Branch]:
+    """``branch`` and the asymmetric branches born at its pitchforks: at each pitchfork
+    found on a symmetric cycle of it (not one where an asymmetric branch met its mirror
+    images), the branch started by :meth:`Continuation.asymmetric_start` from the nearest
+    point and followed away from the symmetric one ("asymmetric from V m/s"); where none
+    converged, ``branch``'s message says so. ``done`` is called with the list so far as
+    each asymmetric branch ends.
+    """
+    out: list[Branch] = []
+    for special in [s for s in branch.specials if s.kind == "pitchfork"]:
+        near = min(branch.points, key=lambda p: abs(p.speed - special.speed))
+        asym = cont.asymmetry(cont._pack(near))
+        if asym is None or asym >= SYMMETRIC_TOL:
+            continue  # met from the asymmetric side
+        start = cont.asymmetric_start(near)
+        if start is None:
+            branch = replace(branch, message=branch.message + "; no asymmetric branch "
+                             f"found at {special.speed:.2f} m/s")
+            continue
+        out.append(cont.follow(start, f"asymmetric from {special.speed:.2f} m/s",
+                               floor=floor))
+        if done:
+            done([branch, *out])
+    return [branch, *out]
 
 
 def summarise(branches: Sequence[Branch]) -> dict:
@@ -680,36 +777,47 @@ def run_continuation(flat: dict, model: str, contact: str, axle_load: float,
                      progress: Callable[[float], None] | None = None,
                      from_runs: Sequence = (),
                      travelled: Callable[[float], None] | None = None,
-                     hopf_branch: bool = True) -> ContinuationCase:
+                     hopf_branch: bool = True, asymmetric: bool = True,
+                     partial: Callable[[ContinuationCase], None] | None = None
+                     ) -> ContinuationCase:
     """One case on plain arguments (for local processes or Dask, like the sweep's
     points), on the seed's perfect track (``progress``, ``from_runs``, ``travelled``,
-    ``hopf_branch``: as :func:`continue_case`'s).
+    ``hopf_branch``, ``asymmetric``: as :func:`continue_case`'s); ``partial`` is called
+    with the case as far as it got each time a branch ends.
     """
     config = from_flat({**flat, "model": model, "contact": contact, "axle_load": axle_load,
                         "track_irregularity": "none"})
     own = hopf_speed(config, own_law=True)
     # what `critical-speed` reports (the linear law's linearisation, MODEL.md 11)
     linear = own if config.creep.creep_law == "linear" else hopf_speed(config)
+
+    def case(branches: list[Branch]) -> ContinuationCase:
+        return ContinuationCase(model, contact, axle_load, config.creep.creep_law,
+                                config.creep.friction_coefficient, speed_min, speed_max,
+                                config.operating.time_step, linear.speed,
+                                **summarise(branches), branches=tuple(branches))
     branches = continue_case(config, speed_min, speed_max, period_two, progress=progress,
                              found=own, from_runs=from_runs, travelled=travelled,
-                             hopf_branch=hopf_branch)
-    return ContinuationCase(model, contact, axle_load, config.creep.creep_law,
-                            config.creep.friction_coefficient, speed_min, speed_max,
-                            config.operating.time_step, linear.speed, **summarise(branches),
-                            branches=tuple(branches))
+                             hopf_branch=hopf_branch, asymmetric=asymmetric,
+                             done=(lambda b: partial(case(b))) if partial else None)
+    return case(branches)
 
 
 def continuation_cases(cases: Sequence[tuple[str, str, float]], config: Config,
                        speed_min: float, speed_max: float, jobs: int = 1,
                        scheduler: str | None = None, period_two: bool = True,
                        progress: Callable[[float, float], None] | None = None,
-                       from_runs: Sequence = (), hopf_branch: bool = True
+                       from_runs: Sequence = (), hopf_branch: bool = True,
+                       asymmetric: bool = True,
+                       partial: Callable[[list[ContinuationCase]], None] | None = None
                        ) -> list[ContinuationCase]:
     """Every (model, contact, axle load) case, serially (``progress(advance, total)`` called
     with the speed advanced along each branch, total the speed range times the cases and
     the branches: the Hopf point's, and one for each of ``from_runs``, whose speed travelled
     down and up counts up to one range), on ``jobs`` processes or on a Dask scheduler (one
-    case's worth as each case ends); results in case order.
+    case's worth as each case ends); results in case order. ``partial`` (serially only)
+    is called with the cases so far, the last one as far as it got, each time a branch
+    ends: what a stopped run keeps.
     """
     flat = to_flat(config)
     span = speed_max - speed_min
@@ -730,14 +838,15 @@ def continuation_cases(cases: Sequence[tuple[str, str, float]], config: Config,
                 if progress and step > 0.0:
                     progress(step, total)
                     went[0] += step
-            results.append(run_continuation(flat, *case, speed_min, speed_max, period_two,
-                                            advance, tuple(from_runs), travel,
-                                            hopf_branch))
+            results.append(run_continuation(
+                flat, *case, speed_min, speed_max, period_two, advance, tuple(from_runs),
+                travel, hopf_branch, asymmetric,
+                (lambda c, done=list(results): partial([*done, c])) if partial else None))
             if progress:
                 progress(per_case - (reached[0] - speed_min) * hopf_branch - went[0], total)
         return results
     tasks = [(run_continuation, (flat, *case, speed_min, speed_max, period_two, None,
-                                 tuple(from_runs), None, hopf_branch))
+                                 tuple(from_runs), None, hopf_branch, asymmetric))
              for case in cases]
     return run_tasks(tasks, jobs, scheduler,
                      (lambda n: progress(n * per_case, total)) if progress else None)

@@ -341,11 +341,22 @@ def continuation_run(args: argparse.Namespace, config, sweeps: list) -> int:
     if sweeps and getattr(args, "csv", None) == STDOUT:
         raise ParameterError("--csv - with both methods would write two tables; give a file "
                              "name (the continuation's goes beside it, *_continuation.csv)")
+    partial_path = partial = None
+    target = getattr(args, "json", None)
+    if (target and target != STDOUT and getattr(args, "jobs", 1) <= 1
+            and not getattr(args, "scheduler", None)):
+        partial_path = Path(sibling(target, ".partial"))
+
+        def partial(done: list) -> None:  # the branches so far: a stopped run keeps them
+            scratch = partial_path.with_name(partial_path.name + ".tmp")
+            scratch.write_text(json.dumps([r.to_json() for r in done], indent=1))
+            os.replace(scratch, partial_path)
     with progress(args, "continuation", unit="m/s") as bar:
         results = continuation_cases(cases(args), config, args.speed_min, args.speed_max,
                                      args.jobs, args.scheduler,
                                      not getattr(args, "no_period_two", False), bar,
-                                     from_runs, hopf_branch)
+                                     from_runs, hopf_branch,
+                                     not getattr(args, "no_asymmetric", False), partial)
     say(args, continuation_table(results))
     if sweeps:  # both methods: the sweep's objects, each with its continuation
         write_json(args, [SweepWithContinuation(r, c).to_json()
@@ -356,6 +367,8 @@ def continuation_run(args: argparse.Namespace, config, sweeps: list) -> int:
     else:
         write_json(args, [r.to_json() for r in results])
         write_csv(args, lambda: continuation_csv(results))
+    if partial_path is not None:
+        partial_path.unlink(missing_ok=True)  # the whole result is written
     write_plot(args, lambda path: continuation_figure(results, path,
                                                       delta=flange_clearance(config),
                                                       sweeps=sweeps))

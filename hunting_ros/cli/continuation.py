@@ -33,8 +33,9 @@ DESCRIPTION = (
     "From the Hopf point of each model x contact x axle load, follow the hunting limit cycle "
     "in speed by pseudo-arclength continuation of periodic orbits (single shooting on the "
     "compiled RK4), through flange contact, with the Floquet multipliers of every cycle; "
-    "locate folds, period doubling (and follow the period-2 branch), torus bifurcations and "
-    "the flange onset to 0.01 m/s. Seed's perfect track (docs/ANALYSIS.md).")
+    "locate folds, period doubling (and follow the period-2 branch), torus bifurcations, "
+    "symmetry-breaking pitchforks (and follow the asymmetric branch) and the flange onset "
+    "to 0.002 m/s. Seed's perfect track (docs/ANALYSIS.md).")
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -44,6 +45,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
              "along each branch)")
     parser.add_argument("--no-period-two", action="store_true",
                         help="do not follow period-2 branches from period doublings")
+    parser.add_argument("--no-asymmetric", action="store_true",
+                        help="do not follow the asymmetric branches from symmetry-breaking "
+                        "pitchforks")
     parser.add_argument("--from-run", type=comma_list("run start", run_start), default=[],
                         metavar="V[:BOGIE],...", help="also follow, down and up in speed, the "
                         "cycle a run settles on at each speed V [m/s] (30 s from 11 mm at "
@@ -53,7 +57,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         "body set at rest at V first, the branch where one bogie hunts")
     parser.add_argument("--runs-only", action="store_true", help="with --from-run: follow "
                         "only those branches (the Hopf speed is still found and reported)")
-    add_outputs(parser, json_help="write every branch and point as JSON",
+    add_outputs(parser, json_help="write every branch and point as JSON (run serially, "
+                "the branches so far go to FILE's .partial sibling as each ends: a stopped "
+                "run keeps them; removed when FILE is written)",
                 csv_help="write one row per cycle as CSV",
                 plot_help="write the bifurcation diagram as PNG")
     parser.add_argument("--sweep-json", metavar="FILE", help="overlay the points of a "
