@@ -851,3 +851,20 @@ def test_cli_a_stopped_run_keeps_the_branches_it_finished(tmp_path, monkeypatch,
     (case,) = json.loads((tmp_path / "c.json").read_text())
     assert [b["label"] for b in case["branches"]] == [
         "period 1", "run at 50 m/s, down", "run at 50 m/s, up"]
+
+
+def test_the_mirror_is_the_models_own():
+    """Flow.mirror: -1 on every lateral, yaw and roll coordinate and rate, +1 on the 3dof's
+    x, x_dot and spin rate, for the wheelsets and the bogie on the seed's cone and on
+    profiles; None where the model does not commute with the mirror (unequal wheel radii
+    on the profiles: a radius difference rolls the wheelset to one side).
+    """
+    assert Flow(load_config(model="2dof", contact="scc")).mirror.tolist() == [-1.0] * 4
+    three = Flow(load_config(model="3dof", contact="dcc"))
+    assert dict(zip(three.labels, three.mirror)) == {
+        "x": 1.0, "y": -1.0, "yaw": -1.0, "vx": 1.0, "vy": -1.0, "vyaw": -1.0, "vspin": 1.0}
+    assert set(Flow(load_config(model="bogie", contact="scc")).mirror) == {-1.0}
+    profiles = dict(model="3dof", contact="dcc", contact_geometry="profiles")
+    assert Flow(load_config(**profiles)).mirror is not None
+    assert Flow(load_config(**profiles, wheel_radius_left=0.46,
+                            wheel_radius_right=0.4605)).mirror is None
