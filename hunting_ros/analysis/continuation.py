@@ -406,23 +406,30 @@ class Continuation:
         or what did is symmetric (the corrector fell back onto the symmetric cycle).
         """
         w = self._pack(near)
-        values, vectors = np.linalg.eig(self._half_period_map(w))
-        k = int(np.argmin(np.abs(values + 1.0)))
-        direction = np.real(vectors[:, k])
-        direction /= np.linalg.norm(direction)
         offset = ASYMMETRIC_OFFSET * float(np.linalg.norm(w[:self.n]))
+        solved = self._displaced(w, w, self._half_period_map(w), offset)
+        if solved is None or self.asymmetry(solved[0]) < SYMMETRIC_TOL:
+            return None
+        w2, jac, row = solved
+        return self._point(w2, jac, self._tangent(jac, row))
+
+    def _displaced(self, w: np.ndarray, start: np.ndarray, matrix: np.ndarray,
+                   offset: float) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
+        """A new branch's first cycle: ``start`` (``w``'s unknowns, its period perhaps
+        changed) moved ``offset`` (scaled) along the real eigenvector of ``matrix``'s
+        eigenvalue nearest -1, solved with that displacement from ``w`` held: (unknowns,
+        Jacobian, the held direction's row) or None.
+        """
+        values, vectors = np.linalg.eig(matrix)
+        direction = np.real(vectors[:, int(np.argmin(np.abs(values + 1.0)))])
+        direction /= np.linalg.norm(direction)
         row = np.zeros(self.n + 2)
         row[:self.n] = direction
-        start = w.copy()
+        start = start.copy()
         start[:self.n] += offset * direction
         target = float(row @ w) + offset
         solved = self._correct(start, lambda v: (float(row @ v) - target, row))
-        if solved is None:
-            return None
-        w2, jac, _ = solved
-        if self.asymmetry(w2) < SYMMETRIC_TOL:
-            return None
-        return self._point(w2, jac, self._tangent(jac, row))
+        return None if solved is None else (solved[0], solved[1], row)
 
     def _branch_kind(self, point: CyclePoint) -> str:
         """"pitchfork" for a branch point on a symmetric cycle whose critical multiplier of
@@ -508,22 +515,13 @@ class Continuation:
         """
         w = self._pack(near)
         _, jac = self.jacobian(w)
-        monodromy = jac[:self.n, :self.n] + np.eye(self.n)
-        values, vectors = np.linalg.eig(monodromy)
-        k = int(np.argmin(np.abs(values + 1.0)))
-        direction = np.real(vectors[:, k])
-        direction /= np.linalg.norm(direction)
         start = w.copy()
         start[self.n] *= 2.0
-        offset = 0.2  # scaled units along the eigenvector
-        start[:self.n] += offset * direction
-        row = np.zeros(self.n + 2)
-        row[:self.n] = direction
-        target = float(direction @ w[:self.n]) + offset
-        solved = self._correct(start, lambda v: (float(row @ v) - target, row))
+        solved = self._displaced(w, start, jac[:self.n, :self.n] + np.eye(self.n),
+                                 0.2)  # scaled units along the eigenvector
         if solved is None:
             return None
-        w2, jac2, _ = solved
+        w2, jac2, row = solved
         if abs(self._unpack(w2)[1] / 2 - near.period) > 0.5 * near.period:
             return None
         return self._point(w2, jac2, self._tangent(jac2, row))
