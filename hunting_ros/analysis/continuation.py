@@ -628,13 +628,10 @@ def from_run(config: Config, speed: float, speed_min: float, speed_max: float,
         last[0] = speed
         branch = cont.follow(replace(first, tangent=sign * first.tangent), f"{label}, {way}",
                              floor=START_AMPLITUDE)
-        out.append(branch)
-        done(out)
-        if asymmetric:
-            out.pop()
-            for born in asymmetric_branches(cont, branch, START_AMPLITUDE,
-                                            lambda b, now=list(out): done(now + b)):
-                out.append(born)
+        done([*out, branch])
+        out += (asymmetric_branches(cont, branch, START_AMPLITUDE,
+                                    lambda b, now=list(out): done(now + b))
+                if asymmetric else [branch])
     return out
 
 

@@ -14,6 +14,7 @@ cycles (``analysis/continuation.py``) is built on it.
 from __future__ import annotations
 
 import math
+from functools import cached_property
 
 import numpy as np
 
@@ -110,7 +111,7 @@ class Flow:
         self.scales = np.array([scale_of(name) for name in self.labels])
         self.kernel = kernel_for(config)
 
-    @property
+    @cached_property
     def mirror(self) -> np.ndarray | None:
         """The lateral mirror (y -> -y) on the reduced state: -1 on every lateral, yaw and
         roll coordinate and rate, +1 on the longitudinal ones and the spin rate (3dof's
@@ -118,19 +119,15 @@ class Flow:
         at a test state against the mirror image's, and its equilibrium: an asymmetric
         table, say). A cycle is symmetric when Phi(u, T/2) = R u (analysis/continuation).
         """
-        if not hasattr(self, "_mirror"):
-            sign = np.array([1.0 if name.startswith(("x", "vx", "vspin")) else -1.0
-                             for name in self.labels])
-            rng = np.random.default_rng(7)
-            u = self.equilibrium(30.0) + self.scales * rng.uniform(-1.0, 1.0, self.n)
-            self.p[P.SPEED] = 30.0
-            f_u, f_m = (self._rates(v) for v in (u, sign * u))
-            odd = sign < 0.0
-            symmetric = (np.allclose(f_m, sign * f_u, rtol=1e-9,
-                                     atol=1e-9 * float(np.abs(f_u).max()))
-                         and np.allclose(self.equilibrium(30.0)[odd], 0.0, atol=1e-12))
-            self._mirror = sign if symmetric else None
-        return self._mirror
+        sign = np.array([1.0 if name.startswith(("x", "vx", "vspin")) else -1.0
+                         for name in self.labels])
+        eq = self.equilibrium(30.0)  # sets the speed the rates are taken at
+        u = eq + self.scales * np.random.default_rng(7).uniform(-1.0, 1.0, self.n)
+        f_u, f_m = self._rates(u), self._rates(sign * u)
+        symmetric = (np.allclose(f_m, sign * f_u, rtol=1e-9,
+                                 atol=1e-9 * float(np.abs(f_u).max()))
+                     and np.allclose(eq[sign < 0.0], 0.0, atol=1e-12))
+        return sign if symmetric else None
 
     def _rates(self, u: np.ndarray) -> np.ndarray:
         s, ds = self._full(u), np.zeros(self.kernel.n_state)
